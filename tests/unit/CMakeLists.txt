@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: Apache-2.0
+# One test binary per folder of common/ (tests mirror the source tree).
+
+# caustics_add_unit_test(NAME src...): a GoogleTest binary linked to caustics_common,
+# registered per test case with the label "unit".
+function(caustics_add_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE caustics_common caustics_warnings GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes"
+    CAUSTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()
+
+add_subdirectory(common/math)
+add_subdirectory(common/scene)
