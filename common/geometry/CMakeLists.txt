@@ -1,2 +1,3 @@
 # SPDX-License-Identifier: Apache-2.0
-target_sources(caustics_common PRIVATE)
+# Geometry: vec, triangle, mesh, receiver, transform (header-only except mesh.cpp).
+target_sources(caustics_common PRIVATE mesh.cpp)
