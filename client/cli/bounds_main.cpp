@@ -2,12 +2,19 @@
 // caustics-bounds: loads a scene and computes its bound tables in-process (CONTRACT.md).
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <vector>
 
+#include "client/cli/bounds_report.h"
 #include "client/cli/scene_summary.h"
+#include "common/bounds/table_compute.h"
 #include "common/scene/scene.h"
+#include "common/table/table_csv.h"
 
 namespace {
 
@@ -26,11 +33,15 @@ Common options:
 Options for scripting or debugging:
   --analyze        validate the scene, print its meshes (with content hashes), receivers
                    and the chains it calls for, then exit
+  --debug-key      print exactly what is hashed into each table's cache key
+  --max-only       splat the reference's max over leaves (bounds ONE path per tuple, not
+                   their sum; for measurements only, not a conservative table)
+  -q, --quiet      no scene summary and no progress bar
   -h, --help       show this help
   --version        print the version
 
 Exit status: 0 on success, 1 on bad input (the message names the file, line or field),
-2 on a usage error or a feature that is not available yet.
+2 on a usage error.
 )";
 
 struct Options {
@@ -39,6 +50,9 @@ struct Options {
     std::optional<int> threads;
     bool stats = false;
     bool analyze = false;
+    bool debug_key = false;
+    bool max_only = false;
+    bool quiet = false;
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -79,6 +93,12 @@ Options parse_options(int argc, char** argv) {
             options.stats = true;
         } else if (arg == "--analyze") {
             options.analyze = true;
+        } else if (arg == "--debug-key") {
+            options.debug_key = true;
+        } else if (arg == "--max-only") {
+            options.max_only = true;
+        } else if (arg == "-q" || arg == "--quiet") {
+            options.quiet = true;
         } else if (arg.starts_with("-")) {
             usage_error("unknown option '" + std::string(arg) + "'");
         } else if (options.scene_path.empty()) {
@@ -95,6 +115,40 @@ Options parse_options(int argc, char** argv) {
     return options;
 }
 
+// Writes the CSV to a temporary file next to `path`, then renames it into place, so a
+// failure never leaves a partial file behind.
+bool write_csv_file(const std::string& path, const std::vector<caustics::table::Table>& tables) {
+    const std::string temporary = path + ".tmp";
+    {
+        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+        if (!out) {
+            std::fprintf(stderr, "caustics-bounds: error: %s: cannot open for writing\n",
+                         temporary.c_str());
+            return false;
+        }
+        std::vector<const caustics::table::Table*> pointers;
+        for (const auto& t : tables)
+            pointers.push_back(&t);
+        auto written = caustics::table::write_csv(pointers, out);
+        out.flush();
+        if (!written || !out) {
+            std::fprintf(stderr, "caustics-bounds: error: %s: write failed%s%s\n",
+                         temporary.c_str(), written ? "" : ": ",
+                         written ? "" : written.error().message.c_str());
+            std::filesystem::remove(temporary);
+            return false;
+        }
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary, path, ec);
+    if (ec) {
+        std::fprintf(stderr, "caustics-bounds: error: %s: %s\n", path.c_str(),
+                     ec.message().c_str());
+        return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,12 +158,32 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "caustics-bounds: error: %s\n", scene.error().message.c_str());
         return 1;
     }
-    std::fputs(caustics::cli::summarize_scene(*scene).c_str(), stdout);
+    if (!options.quiet || options.analyze)
+        std::fputs(caustics::cli::summarize_scene(*scene).c_str(), stdout);
+    if (options.debug_key)
+        std::fputs(caustics::cli::describe_keys(*scene).c_str(), stdout);
     if (options.analyze)
         return 0;
-    std::fprintf(stderr,
-                 "caustics-bounds: error: computing bound tables is not implemented yet "
-                 "(it lands with the bounder issue); nothing was written. Use --analyze "
-                 "to validate the scene.\n");
-    return 2;
+    caustics::bounds::ComputeOptions compute;
+    compute.threads = options.threads.value_or(0);
+    compute.progress = !options.quiet;
+    compute.max_only = options.max_only;
+    auto result = caustics::bounds::compute_tables(*scene, compute);
+    if (!result) {
+        std::fprintf(stderr, "caustics-bounds: error: %s\n", result.error().message.c_str());
+        return 1;
+    }
+    for (const auto& line : result->skipped)
+        std::fprintf(stderr, "caustics-bounds: warning: %s\n", line.c_str());
+    if (!write_csv_file(*options.csv_path, result->tables))
+        return 1;
+    if (options.stats)
+        std::fputs(caustics::cli::describe_reports(*result).c_str(), stdout);
+    std::size_t entries = 0;
+    for (const auto& t : result->tables)
+        entries += t.entry_count();
+    if (!options.quiet)
+        std::printf("wrote %zu entries of %zu table(s) to %s\n", entries,
+                    result->tables.size(), options.csv_path->c_str());
+    return 0;
 }

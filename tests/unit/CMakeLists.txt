@@ -14,3 +14,5 @@ endfunction()
 
 add_subdirectory(common/math)
 add_subdirectory(common/scene)
+add_subdirectory(support)
+add_subdirectory(common/table)

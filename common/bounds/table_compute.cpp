@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "common/bounds/table_compute.h"
+
+#include <chrono>
+#include <string>
+
+#include "common/table/table_builder.h"
+#include "common/util/parallel.h"
+#include "common/util/progress.h"
+
+namespace caustics::bounds {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+SpecularTriangle specular_triangle(const geometry::Mesh& mesh, std::size_t t) {
+    const geometry::Triangle tri = mesh.triangle(t);
+    const Vec3 n0 = mesh.normal(t, 0);
+    return SpecularTriangle{tri.p0, tri.e1, tri.e2, n0, mesh.normal(t, 1) - n0,
+                            mesh.normal(t, 2) - n0};
+}
+
+std::string parameters_text(const scene::Scene& scene, const BoundParams& p) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "{\"alpha\": %.17g, \"sigma\": %.17g, \"min_box\": %.17g, "
+                  "\"tolerance\": %.17g, \"grid_resolution\": %d, \"bounder\": %d}",
+                  p.alpha, p.sigma, p.min_box, p.tolerance, scene.caustics.grid_resolution,
+                  k_bounder_version);
+    return text;
+}
+
+}  // namespace
+
+table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
+                           const BoundParams& params, const ComputeOptions& options,
+                           TableReport* report) {
+    const auto start = std::chrono::steady_clock::now();
+    const int res = scene.caustics.grid_resolution;
+    // The tuple space: every specular object of the chain, all triangle ids.
+    std::vector<table::TupleObject> objects;
+    struct Item {
+        int object;
+        std::uint32_t triangle;
+        std::uint32_t tuple;
+    };
+    std::vector<Item> items;
+    std::uint32_t offset = 0;
+    for (int o : specular_objects_for(scene, spec.chain)) {
+        const auto& mesh = scene.mesh_of(static_cast<std::size_t>(o));
+        const auto count = static_cast<std::uint32_t>(mesh.triangle_count());
+        objects.push_back(table::TupleObject{static_cast<std::uint32_t>(o), count});
+        for (std::uint32_t t = 0; t < count; ++t)
+            if (!mesh.is_degenerate(t))
+                items.push_back(Item{o, t, offset + t});
+        offset += count;
+    }
+    table::TableHeader header;
+    header.chain = spec.chain;
+    header.light = static_cast<std::uint32_t>(spec.light);
+    header.receiver = static_cast<std::uint32_t>(spec.receiver);
+    header.res = static_cast<std::uint32_t>(res);
+    header.tuples = table::TupleSpace(objects);
+    header.parameters = parameters_text(scene, params);
+    header.key = table_key(scene, spec, params);
+    table::TableBuilder builder(header);
+
+    const Vec3 light = scene.lights[static_cast<std::size_t>(spec.light)].position;
+    const auto& receiver = scene.receivers[static_cast<std::size_t>(spec.receiver)].quad;
+    const int threads = options.threads > 0 ? options.threads : default_thread_count();
+    const int workers = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
+    std::vector<table::TableShard> shards;
+    std::vector<TriangleStats> stats(static_cast<std::size_t>(workers));
+    std::vector<double> busy(static_cast<std::size_t>(workers), 0.0);
+    for (int w = 0; w < workers; ++w)
+        shards.push_back(builder.make_shard());
+    const std::string label = "bounds " + std::string(scene::chain_name(spec.chain)) +
+                              " light " + std::to_string(spec.light) + " receiver " +
+                              std::to_string(spec.receiver);
+    ProgressBar bar(label, items.size(), options.progress);
+    parallel_for(items.size(), workers, [&](std::size_t k, int w) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Item& item = items[k];
+        const auto& mesh = scene.mesh_of(static_cast<std::size_t>(item.object));
+        TriangleJob job;
+        job.triangle = specular_triangle(mesh, item.triangle);
+        job.chain = spec.chain;
+        job.ior = scene.material_of(static_cast<std::size_t>(item.object)).ior;
+        auto& st = stats[static_cast<std::size_t>(w)];
+        const std::vector<CellBound> cells =
+            options.max_only
+                ? bound_triangle_max_only(job, light, receiver, res, params, &st)
+                : bound_triangle(job, light, receiver, res, params, &st);
+        auto& shard = shards[static_cast<std::size_t>(w)];
+        for (const CellBound& c : cells)
+            shard.add(static_cast<std::uint32_t>(c.i), static_cast<std::uint32_t>(c.j),
+                      item.tuple, c.bound);
+        busy[static_cast<std::size_t>(w)] += seconds_since(t0);
+        bar.advance();
+    });
+    bar.finish();
+    TableReport local;
+    TableReport& r = report ? *report : local;
+    r.spec = spec;
+    r.triangles = items.size();
+    for (int w = 0; w < workers; ++w) {
+        builder.merge(std::move(shards[static_cast<std::size_t>(w)]));
+        r.stats += stats[static_cast<std::size_t>(w)];
+        r.triangle_seconds += busy[static_cast<std::size_t>(w)];
+    }
+    table::Table table = builder.finalize(static_cast<unsigned>(threads));
+    r.seconds = seconds_since(start);
+    return table;
+}
+
+Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options) {
+    const int res = scene.caustics.grid_resolution;
+    if (res > k_max_bounds_res)
+        return fail(ErrorCode::invalid_argument,
+                    scene.display_name + ": caustics.grid_resolution: " + std::to_string(res) +
+                        " exceeds the bounder's limit of " +
+                        std::to_string(k_max_bounds_res));
+    const BoundParams params = bound_params_of(scene);
+    ComputeResult out;
+    for (scene::Chain chain : scene.effects.chains) {
+        if (chain != scene::Chain::R && chain != scene::Chain::T) {
+            out.skipped.push_back(std::string(scene::chain_name(chain)) +
+                                  ": two-bounce chains are not implemented yet; no table");
+            continue;
+        }
+        if (specular_objects_for(scene, chain).empty())
+            continue;
+        for (std::size_t l = 0; l < scene.lights.size(); ++l)
+            for (std::size_t r = 0; r < scene.receivers.size(); ++r) {
+                const TableSpec spec{chain, static_cast<int>(l), static_cast<int>(r)};
+                TableReport report;
+                out.tables.push_back(compute_table(scene, spec, params, options, &report));
+                out.reports.push_back(report);
+            }
+    }
+    return out;
+}
+
+}  // namespace caustics::bounds

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+// Computes the bound tables a scene calls for: every (light, receiver, one-bounce chain),
+// in parallel over triangles.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/bounds/table_key.h"
+#include "common/bounds/triangle_bounder.h"
+#include "common/table/table.h"
+#include "common/util/result.h"
+
+namespace caustics::bounds {
+
+struct ComputeOptions {
+    int threads = 0;        // 0: all cores
+    bool progress = true;   // progress bar on a terminal (stderr)
+    bool max_only = false;  // the reference's one-path splat (measurements only)
+};
+
+// What computing one table cost and produced.
+struct TableReport {
+    TableSpec spec;
+    std::size_t triangles = 0;  // non-degenerate triangles bounded
+    TriangleStats stats;
+    double seconds = 0.0;       // wall time, bounding + finalize
+    double triangle_seconds = 0.0;  // summed per-triangle CPU time of the bounding
+};
+
+struct ComputeResult {
+    std::vector<table::Table> tables;
+    std::vector<TableReport> reports;  // reports[k] describes tables[k]
+    std::vector<std::string> skipped;  // chains called for but not computed, with reason
+};
+
+// Returns the tables of the one-bounce chains (R, T) in scene.effects, for every light
+// and receiver; two-bounce chains are listed in `skipped` (not implemented yet). Fails
+// (invalid_argument) if the grid resolution exceeds k_max_bounds_res.
+Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options);
+
+// Computes one table (the building block of compute_tables).
+table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
+                           const BoundParams& params, const ComputeOptions& options,
+                           TableReport* report);
+
+// Dense per-thread splat grids cost 16 bytes per cell: 4096^2 cells = 256 MiB per thread.
+inline constexpr int k_max_bounds_res = 4096;
+
+}  // namespace caustics::bounds

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "common/bounds/triangle_bounder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+
+#include <glm/geometric.hpp>
+
+#include "common/bounds/box_analysis.h"
+#include "common/math/interval.h"
+#include "common/util/check.h"
+
+namespace caustics::bounds {
+namespace {
+
+// A leaf's cell rectangle [i0, i1] x [j0, j1] (inclusive) and bound.
+struct Leaf {
+    long group = 0;
+    int i0 = 0, i1 = -1, j0 = 0, j1 = -1;
+    double value = 0.0;
+};
+
+struct Node {
+    Box box;
+    int depth = 0;
+    long group = -1;  // certified ancestor's group, or -1
+};
+
+// Cells touched by [lo, hi] (closed), widened by one ulp for the product's rounding.
+bool cell_span(const math::Interval& r, int res, int* first, int* last) {
+    if (!(r.upper() >= 0.0) || !(r.lower() <= 1.0))
+        return false;
+    const double lo = math::next_down(std::max(0.0, r.lower()) * res);
+    const double hi = math::next_up(std::min(1.0, r.upper()) * res);
+    *first = std::clamp(static_cast<int>(std::floor(lo)), 0, res - 1);
+    *last = std::clamp(static_cast<int>(std::floor(hi)), 0, res - 1);
+    return true;
+}
+
+TriangleConstants triangle_constants(const SpecularTriangle& t, const Vec3& light,
+                                     const geometry::Receiver& rc) {
+    const Vec3 g = glm::cross(t.e1, t.e2);
+    const double g_len = glm::length(g);
+    TriangleConstants c;
+    // h = |g . (p0 - pL)| / |g|, x_u = |g| / |eu x ev|; rounded up by a few ulps.
+    c.plane_distance = std::fabs(glm::dot(g, t.p0 - light)) / g_len * (1.0 + 1e-14);
+    c.area_ratio = g_len / glm::length(glm::cross(rc.edge_u, rc.edge_v)) * (1.0 + 1e-14);
+    return c;
+}
+
+BoxPolynomials build(const TriangleJob& job, const Box& box, const Vec3& light,
+                     const geometry::Receiver& rc, RefractionSide side) {
+    if (job.chain == scene::Chain::R)
+        return reflection_polynomials(job.triangle, box, light, rc);
+    return refraction_polynomials(job.triangle, box, light, rc, job.ior, side);
+}
+
+// Runs one quadtree pass, appending leaves (group ids from *next_group).
+void run_pass(const TriangleJob& job, const Vec3& light, const geometry::Receiver& rc,
+              int res, const BoundParams& params, RefractionSide side,
+              const TriangleConstants& tc, bool certify, long* next_group,
+              std::vector<Leaf>* leaves, TriangleStats* st) {
+    std::deque<Node> queue{Node{}};
+    long nodes = 0;
+    while (!queue.empty()) {
+        Node node = queue.front();
+        queue.pop_front();
+        ++nodes;
+        st->max_depth = std::max(st->max_depth, node.depth);
+        const BoxPolynomials bp = build(job, node.box, light, rc, side);
+        const bool try_certify = certify && node.group < 0;
+        BoxVerdict v = analyze_box(bp, node.box, tc, params, try_certify);
+        if (v.action == BoxAction::discard) {
+            ++st->discarded;
+            continue;
+        }
+        long group = node.group;
+        if (v.flags.certified && group < 0) {
+            group = (*next_group)++;
+            ++st->certified_groups;
+        }
+        const bool capped = nodes + static_cast<long>(queue.size()) >=
+                            params.max_nodes_per_triangle;
+        const bool can_split = node.box.du > params.min_box && !capped;
+        // Outside a certified sub-domain, split a bounded leaf until it certifies.
+        if (v.action == BoxAction::leaf && certify && group < 0 &&
+            !v.flags.irradiance_unbounded && can_split)
+            v.action = BoxAction::split;
+        if (v.action == BoxAction::split && can_split) {
+            const double hu = node.box.du * 0.5, hv = node.box.dv * 0.5;
+            const double u0 = node.box.u0, v0 = node.box.v0;
+            for (int k = 0; k < 4; ++k) {
+                const Box child{u0 + (k & 1 ? hu : 0.0), v0 + (k & 2 ? hv : 0.0), hu, hv};
+                queue.push_back(Node{child, node.depth + 1, group});
+            }
+            continue;
+        }
+        if (v.action == BoxAction::split) {  // node cap reached: conservative leaf
+            ++st->node_cap_hits;
+            v.value = k_unbounded;
+            if (v.flags.position_unresolved)
+                v.u2 = v.v2 = math::Interval(0.0, 1.0);
+        }
+        if (certify && group < 0) {
+            // No certificate: the number of paths to a point is unknown.
+            ++st->uncertified_leaves;
+            v.value = k_unbounded;
+        }
+        Leaf leaf;
+        leaf.group = group >= 0 ? group : (*next_group)++;
+        leaf.value = v.value;
+        if (!cell_span(v.u2, res, &leaf.i0, &leaf.i1) ||
+            !cell_span(v.v2, res, &leaf.j0, &leaf.j1))
+            continue;
+        ++st->leaves;
+        st->unbounded_leaves += v.value >= k_unbounded;
+        st->unresolved_leaves += v.flags.position_unresolved;
+        leaves->push_back(leaf);
+    }
+    st->nodes += nodes;
+}
+
+// Per-thread dense scratch grids: per-group max and per-cell sum, with touched lists.
+struct SplatScratch {
+    std::vector<double> group_max, sum;
+    std::vector<std::int32_t> group_cells, sum_cells;
+};
+
+std::vector<CellBound> splat(std::vector<Leaf>& leaves, int res) {
+    thread_local SplatScratch s;
+    const std::size_t cells = static_cast<std::size_t>(res) * static_cast<std::size_t>(res);
+    if (s.sum.size() != cells) {
+        s.group_max.assign(cells, -1.0);
+        s.sum.assign(cells, -1.0);
+    }
+    std::sort(leaves.begin(), leaves.end(),
+              [](const Leaf& a, const Leaf& b) { return a.group < b.group; });
+    s.sum_cells.clear();
+    for (std::size_t first = 0; first < leaves.size();) {
+        std::size_t last = first;
+        s.group_cells.clear();
+        for (; last < leaves.size() && leaves[last].group == leaves[first].group; ++last) {
+            const Leaf& l = leaves[last];
+            for (int j = l.j0; j <= l.j1; ++j)
+                for (int i = l.i0; i <= l.i1; ++i) {
+                    const auto c = static_cast<std::int32_t>(j * res + i);
+                    double& m = s.group_max[static_cast<std::size_t>(c)];
+                    if (m < 0.0)
+                        s.group_cells.push_back(c);
+                    m = std::max(m, l.value);
+                }
+        }
+        for (std::int32_t c : s.group_cells) {  // one path per point per group: add max
+            double& m = s.group_max[static_cast<std::size_t>(c)];
+            double& total = s.sum[static_cast<std::size_t>(c)];
+            if (total < 0.0) {
+                s.sum_cells.push_back(c);
+                total = 0.0;
+            }
+            total = std::min(k_unbounded, math::next_up(total + m));
+            m = -1.0;
+        }
+        first = last;
+    }
+    std::vector<CellBound> out;
+    out.reserve(s.sum_cells.size());
+    for (std::int32_t c : s.sum_cells) {
+        double& total = s.sum[static_cast<std::size_t>(c)];
+        out.push_back(CellBound{c % res, c / res, total});
+        total = -1.0;
+    }
+    return out;
+}
+
+std::vector<CellBound> bound_impl(const TriangleJob& job, const Vec3& light,
+                                  const geometry::Receiver& rc, int res,
+                                  const BoundParams& params, bool certify,
+                                  TriangleStats* stats) {
+    CAUSTICS_CHECK(res >= 1);
+    TriangleStats local;
+    TriangleStats* st = stats ? stats : &local;
+    const TriangleConstants tc = triangle_constants(job.triangle, light, rc);
+    std::vector<Leaf> leaves;
+    // h = 0: the light lies in the triangle's plane, cos(theta1) = 0, no flux; a
+    // degenerate triangle (no plane) carries none either.
+    if (!(tc.plane_distance > 0.0) || !std::isfinite(tc.plane_distance) ||
+        !(tc.area_ratio > 0.0) || !std::isfinite(tc.area_ratio))
+        return {};
+    long next_group = 0;
+    if (job.chain == scene::Chain::R) {
+        run_pass(job, light, rc, res, params, RefractionSide::entering, tc, certify,
+                 &next_group, &leaves, st);
+    } else {
+        CAUSTICS_CHECK(job.chain == scene::Chain::T);
+        for (RefractionSide side : {RefractionSide::entering, RefractionSide::exiting})
+            run_pass(job, light, rc, res, params, side, tc, certify, &next_group, &leaves,
+                     st);
+    }
+    if (!certify)  // max-only: one group for the whole triangle
+        for (Leaf& l : leaves)
+            l.group = 0;
+    return splat(leaves, res);
+}
+
+}  // namespace
+
+TriangleStats& TriangleStats::operator+=(const TriangleStats& o) {
+    nodes += o.nodes;
+    leaves += o.leaves;
+    discarded += o.discarded;
+    unbounded_leaves += o.unbounded_leaves;
+    unresolved_leaves += o.unresolved_leaves;
+    certified_groups += o.certified_groups;
+    uncertified_leaves += o.uncertified_leaves;
+    node_cap_hits += o.node_cap_hits;
+    max_depth = std::max(max_depth, o.max_depth);
+    return *this;
+}
+
+std::vector<CellBound> bound_triangle(const TriangleJob& job, const Vec3& light,
+                                      const geometry::Receiver& receiver, int res,
+                                      const BoundParams& params, TriangleStats* stats) {
+    return bound_impl(job, light, receiver, res, params, true, stats);
+}
+
+std::vector<CellBound> bound_triangle_max_only(const TriangleJob& job, const Vec3& light,
+                                               const geometry::Receiver& receiver, int res,
+                                               const BoundParams& params,
+                                               TriangleStats* stats) {
+    return bound_impl(job, light, receiver, res, params, false, stats);
+}
+
+}  // namespace caustics::bounds

@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
+# Table: tuple ids, CSR layout, builder (sum, round up, sort), serialization, CSV export.
+target_sources(caustics_common PRIVATE
+  table.cpp
+  table_builder.cpp
+  table_csv.cpp
+  table_io.cpp
+  tuple_space.cpp)

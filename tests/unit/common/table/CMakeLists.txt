@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
+# Table tests: rounding, tuple ids, builder, serialization, CSV export.
+caustics_add_unit_test(unit_table_tests
+  rounding_test.cpp
+  table_builder_test.cpp
+  table_csv_test.cpp
+  table_io_test.cpp
+  tuple_space_test.cpp)
