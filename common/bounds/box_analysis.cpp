@@ -178,6 +178,10 @@ BoxVerdict analyze_box(const BoxPolynomials& bp, const Box& box, const TriangleC
     if (v.flags.sign_ambiguous || overshoot_receiver || overshoot_triangle || !resolved) {
         if (can_split) {
             v.action = BoxAction::split;
+            // Certify the box before splitting it, so that its leaves share one
+            // sub-domain: fewer, larger sub-domains give tighter sums.
+            if (try_certify && resolved)
+                v.flags.certified = irradiance_bound(bp, box, tc, true).certified;
             return v;
         }
         if (!resolved)

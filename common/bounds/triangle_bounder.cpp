@@ -187,6 +187,12 @@ std::vector<CellBound> bound_impl(const TriangleJob& job, const Vec3& light,
     if (!(tc.plane_distance > 0.0) || !std::isfinite(tc.plane_distance) ||
         !(tc.area_ratio > 0.0) || !std::isfinite(tc.area_ratio))
         return {};
+    // An identically zero shading-normal field defines no specular direction anywhere
+    // (every path is inadmissible); its polynomials are zero up to rounding and would
+    // never resolve, so the triangle is skipped outright.
+    const SpecularTriangle& t = job.triangle;
+    if (t.n0 == Vec3(0.0) && t.dn1 == Vec3(0.0) && t.dn2 == Vec3(0.0))
+        return {};
     long next_group = 0;
     if (job.chain == scene::Chain::R) {
         run_pass(job, light, rc, res, params, RefractionSide::entering, tc, certify,

@@ -4,5 +4,7 @@ target_sources(caustics_common PRIVATE
   polynomial.cpp
   polynomial_transform.cpp
   bernstein.cpp
+  bernstein_convert.cpp
+  coeff_alloc.cpp
   rational_bound.cpp
   remainder.cpp)

@@ -84,73 +84,9 @@ void BernsteinPoly::add_error_bound(double e) {
     m_error_bound = inflate_bound(m_error_bound + e, 2);
 }
 
-BernsteinPoly to_bernstein(const Polynomial& p) { return to_bernstein(p, p.degrees()); }
-
-BernsteinPoly to_bernstein(const Polynomial& p, const Degrees& degrees) {
-    const int nv = p.num_vars();
-    for (int v = 0; v < nv; ++v) CAUSTICS_CHECK(degrees[v] >= p.degree(v));
-    // Axis by axis, the shape goes from p's degrees to the target degrees. `err` is a
-    // per-coefficient bound on |b - b~| where b~ is the exact conversion of the
-    // *computed* polynomial p. One pass computes b_i = sum_k w_ik a_k with
-    // w_ik = C(i,k)/C(n,k) (one division of exact binomials: relative error <= u):
-    //   |b_i - b~_i| <= gamma_{m+1} sum_k |w_ik a_k|       (sum of m = min(i,d)+1 terms)
-    //                 + u sum_k |w_ik a_k|                    (weight rounding)
-    //                 + (1 + u) sum_k w_ik err_k              (propagated).
-    Degrees shape = p.degrees();
-    std::vector<double> cur(p.coefficients().begin(), p.coefficients().end());
-    std::vector<double> err(cur.size(), 0.0), next, next_err;
-    std::vector<double> w;
-    for (int v = 0; v < nv; ++v) {
-        const int d = shape[v], n = degrees[v];
-        const Fibers f = fibers(nv, shape, v);
-        w.assign(static_cast<std::size_t>((n + 1) * (d + 1)), 0.0);
-        for (int i = 0; i <= n; ++i)
-            for (int k = 0; k <= std::min(i, d); ++k)
-                w[i * (d + 1) + k] = k_binomials[i][k] / k_binomials[n][k];
-        next.assign(f.outer * (n + 1) * f.inner, 0.0);
-        next_err.assign(next.size(), 0.0);
-        for (std::size_t o = 0; o < f.outer; ++o) {
-            const double* src = cur.data() + o * (d + 1) * f.inner;
-            const double* src_e = err.data() + o * (d + 1) * f.inner;
-            double* dst = next.data() + o * (n + 1) * f.inner;
-            double* dst_e = next_err.data() + o * (n + 1) * f.inner;
-            for (int i = 0; i <= n; ++i) {
-                const int kmax = std::min(i, d);
-                for (std::size_t j = 0; j < f.inner; ++j) {
-                    double s = 0.0, sabs = 0.0, se = 0.0;
-                    for (int k = 0; k <= kmax; ++k) {
-                        const double wk = w[i * (d + 1) + k];
-                        const double t = wk * src[k * f.inner + j];
-                        s += t;
-                        sabs += std::fabs(t);
-                        se += wk * src_e[k * f.inner + j];
-                    }
-                    dst[i * f.inner + j] = s;
-                    dst_e[i * f.inner + j] = inflate_bound(
-                        rounding_gamma(static_cast<std::size_t>(kmax) + 3) * sabs +
-                            (1.0 + rounding_gamma(1)) * se +
-                            (kmax + 1) * 2 * k_underflow_unit,
-                        static_cast<std::size_t>(kmax) + 4);
-                }
-            }
-        }
-        cur.swap(next);
-        err.swap(next_err);
-        shape[v] = n;
-    }
-    BernsteinPoly b(nv, degrees);
-    std::copy(cur.begin(), cur.end(), b.coefficients().begin());
-    // Exact conversion is linear with weights prod_v C(i,k)/C(n,k) <= 1, so the source
-    // polynomial's l1 coefficient error E moves each b~_I by at most E.
-    double e = 0.0;
-    for (double v : err) e = std::max(e, v);
-    b.add_error_bound(inflate_bound(e + p.error_bound(), 2));
-    return b;
-}
-
 double BernsteinPoly::evaluate(std::span<const double> x) const {
     CAUSTICS_CHECK(static_cast<int>(x.size()) == m_num_vars);
-    std::vector<double> c = m_coeffs;
+    std::vector<double> c(m_coeffs.begin(), m_coeffs.end());
     std::size_t blocks = c.size();
     // Reduce the last remaining axis: each contiguous block collapses to one value.
     for (int v = m_num_vars - 1; v >= 0; --v) {
@@ -205,7 +141,7 @@ std::pair<BernsteinPoly, BernsteinPoly> BernsteinPoly::subdivide(int var,
 
 BernsteinPoly BernsteinPoly::elevate(const Degrees& degrees) const {
     Degrees shape = m_degrees;
-    std::vector<double> cur = m_coeffs, next;
+    std::vector<double> cur(m_coeffs.begin(), m_coeffs.end()), next;
     double e = m_error_bound;
     for (int v = 0; v < m_num_vars; ++v) {
         const int d = shape[v], n = degrees[v];
@@ -236,7 +172,7 @@ BernsteinPoly BernsteinPoly::elevate(const Degrees& degrees) const {
         shape[v] = n;
     }
     BernsteinPoly r(m_num_vars, shape);
-    r.m_coeffs = std::move(cur);
+    r.m_coeffs.assign(cur.begin(), cur.end());
     r.m_error_bound = e;
     return r;
 }

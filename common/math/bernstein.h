@@ -51,7 +51,7 @@ public:
 private:
     int m_num_vars = 1;
     Degrees m_degrees{};
-    std::vector<double> m_coeffs;
+    std::vector<double, detail::CoeffAllocator<double>> m_coeffs;
     double m_error_bound = 0.0;
 };
 

@@ -3,6 +3,8 @@
 #pragma once
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -62,11 +64,20 @@ private:
 };
 
 // Next double below / above v (identity on -inf / +inf respectively; NaN stays NaN).
-inline double next_down(double v) {
-    return std::nextafter(v, -std::numeric_limits<double>::infinity());
-}
+// Bit-exact with std::nextafter(v, -/+inf) for every non-NaN v (tested), via the
+// ordering of IEEE bit patterns: for finite non-zero v, the next double away from zero
+// has bit pattern + 1, towards zero - 1; +-0 step to +-denorm_min.
 inline double next_up(double v) {
-    return std::nextafter(v, std::numeric_limits<double>::infinity());
+    if (!(v < std::numeric_limits<double>::infinity())) return v;  // +inf, NaN
+    if (v == 0.0) return std::numeric_limits<double>::denorm_min();
+    const auto b = std::bit_cast<std::uint64_t>(v);
+    return std::bit_cast<double>(v > 0.0 ? b + 1 : b - 1);
+}
+inline double next_down(double v) {
+    if (!(v > -std::numeric_limits<double>::infinity())) return v;  // -inf, NaN
+    if (v == 0.0) return -std::numeric_limits<double>::denorm_min();
+    const auto b = std::bit_cast<std::uint64_t>(v);
+    return std::bit_cast<double>(v > 0.0 ? b - 1 : b + 1);
 }
 
 Interval operator+(const Interval& a, const Interval& b);

@@ -6,6 +6,8 @@
 #include <cmath>
 
 #include "common/math/rounding.h"
+#include "common/math/simd.h"
+#include "common/math/tensor_rows.h"
 #include "common/util/check.h"
 
 namespace caustics::math {
@@ -153,11 +155,23 @@ Polynomial add_scaled(const Polynomial& a, const Polynomial& b, double sb) {
     Degrees d{};
     for (int v = 0; v < n; ++v) d[v] = std::max(a.m_degrees[v], b.m_degrees[v]);
     Polynomial r(n, d);
-    const auto st = tensor_strides(n, d);
-    const auto oa = remap_offsets(n, a.m_degrees, st);
-    for (std::size_t i = 0; i < oa.size(); ++i) r.m_coeffs[oa[i]] = a.m_coeffs[i];
-    const auto ob = remap_offsets(n, b.m_degrees, st);
-    for (std::size_t i = 0; i < ob.size(); ++i) r.m_coeffs[ob[i]] += sb * b.m_coeffs[i];
+    double* out = r.m_coeffs.data();
+    const double* ac = a.m_coeffs.data();
+    const double* bc = b.m_coeffs.data();
+    if (a.m_degrees == d && b.m_degrees == d) {
+        for (std::size_t i = 0; i < r.m_coeffs.size(); ++i) out[i] = ac[i] + sb * bc[i];
+    } else {
+        // Same operations as the same-shape loop: r = a, then r += sb * b, per row.
+        const auto st = tensor_strides(n, d);
+        detail::for_each_row(n, a.m_degrees, st, [&](std::size_t src, std::size_t dst,
+                                                     std::size_t len) {
+            std::copy(ac + src, ac + src + len, out + dst);
+        });
+        detail::for_each_row(n, b.m_degrees, st, [&](std::size_t src, std::size_t dst,
+                                                     std::size_t len) {
+            for (std::size_t t = 0; t < len; ++t) out[dst + t] += sb * bc[src + t];
+        });
+    }
     // Each sum rounds by <= u |result|: l1 error <= E_a + E_b + u ||r||_1.
     r.m_error_bound = inflate_bound(
         a.m_error_bound + b.m_error_bound + k_unit_roundoff * l1_norm(r.m_coeffs), 4);
@@ -179,27 +193,51 @@ Polynomial operator*(const Polynomial& a, const Polynomial& b) {
     Polynomial r(n, d);
     const auto st = tensor_strides(n, d);
     // Offsets are linear in the exponent, so off(I + J) = off(I) + off(J) in r's strides.
-    const auto oa = remap_offsets(n, a.m_degrees, st);
-    const auto ob = remap_offsets(n, b.m_degrees, st);
-    std::vector<std::pair<std::size_t, double>> nb;
-    nb.reserve(ob.size());
-    for (std::size_t j = 0; j < ob.size(); ++j)
-        if (b.m_coeffs[j] != 0.0) nb.emplace_back(ob[j], b.m_coeffs[j]);
+    // r_K accumulates a_I b_J over the non-zero a_I in a's order; for a fixed I, J -> K
+    // is injective, so the order over J does not matter. Zero b_J may be included for a
+    // finite a_I: the product is +-0 and an accumulator starting at +0 never becomes
+    // -0 in round-to-nearest, so adding +-0 leaves it unchanged (as skipping would).
+    const double* bc = b.m_coeffs.data();
+    std::size_t nnz_b = 0;
+    for (double v : b.m_coeffs) nnz_b += v != 0.0;
+    detail::SmallVector<std::size_t, 64> brow;  // offset in r of each row of b
+    detail::for_each_row(n, b.m_degrees, st,
+                         [&](std::size_t, std::size_t dst, std::size_t) { brow.push(dst); });
+    const std::size_t blen = static_cast<std::size_t>(b.m_degrees[n - 1]) + 1;
     std::size_t nnz_a = 0;
-    for (std::size_t i = 0; i < oa.size(); ++i) {
-        const double ai = a.m_coeffs[i];
-        if (ai == 0.0) continue;
-        ++nnz_a;
-        double* out = r.m_coeffs.data() + oa[i];
-        for (const auto& [off, bj] : nb) out[off] += ai * bj;
-    }
+    double* rc = r.m_coeffs.data();
+    const double* ac = a.m_coeffs.data();
+    detail::for_each_row(n, a.m_degrees, st, [&](std::size_t src, std::size_t dst,
+                                                 std::size_t len) {
+        for (std::size_t t = 0; t < len; ++t) {
+            const double ai = ac[src + t];
+            if (ai == 0.0) continue;
+            ++nnz_a;
+            double* out = rc + dst + t;
+            const bool finite = std::isfinite(ai);
+            const detail::Vec2 av = detail::splat2(ai);
+            for (std::size_t j = 0; j < brow.size(); ++j) {
+                double* o = out + brow[j];
+                const double* bs = bc + j * blen;
+                if (finite) {
+                    std::size_t u = 0;
+                    for (; u + 2 <= blen; u += 2)
+                        detail::store2(o + u, detail::load2(o + u) + av * detail::load2(bs + u));
+                    if (u < blen) o[u] += ai * bs[u];
+                } else {
+                    for (std::size_t u = 0; u < blen; ++u)
+                        if (bs[u] != 0.0) o[u] += ai * bs[u];
+                }
+            }
+        }
+    });
     // Error (Higham §3.1, dot products of <= m = min(nnz) terms): rounding
     // <= gamma_{m+1} ||a||_1 ||b||_1; propagated ||a|| E_b + ||b|| E_a + E_a E_b;
     // plus one subnormal per product for underflow.
     const double na = l1_norm(a.m_coeffs), nbn = l1_norm(b.m_coeffs);
-    const std::size_t m = std::min(nnz_a, nb.size());
+    const std::size_t m = std::min(nnz_a, nnz_b);
     const double rounding = rounding_gamma(m + 1) * na * nbn +
-                            static_cast<double>(nnz_a * nb.size()) * k_underflow_unit;
+                            static_cast<double>(nnz_a * nnz_b) * k_underflow_unit;
     const double propagated =
         na * b.m_error_bound + nbn * a.m_error_bound + a.m_error_bound * b.m_error_bound;
     r.m_error_bound = inflate_bound(rounding + propagated, 6);

@@ -7,6 +7,8 @@
 #include <span>
 #include <vector>
 
+#include "common/math/coeff_alloc.h"
+
 namespace caustics::math {
 
 // Most variables a polynomial may have (s, t plus remainder variables).
@@ -88,7 +90,7 @@ private:
 
     int m_num_vars = 1;
     Degrees m_degrees{};
-    std::vector<double> m_coeffs;
+    std::vector<double, detail::CoeffAllocator<double>> m_coeffs;
     double m_error_bound = 0.0;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "common/util/check.h"
 
@@ -29,13 +30,35 @@ RationalBound rational_bound(const Polynomial& p, const Polynomial& q) {
     return rational_bound(to_bernstein(p, d), to_bernstein(q, d));
 }
 
+namespace {
+
+// Interval(c) + Interval(-e, e) for finite c and e >= 0 (see interval.cpp).
+Interval point_plus_error(double c, double e) { return {next_down(c - e), next_up(c + e)}; }
+
+// a / b exactly as Interval's operator/ for non-empty a and b, inlined for the loop.
+Interval divide(const Interval& a, const Interval& b) {
+    if (b.lower() <= 0.0 && 0.0 <= b.upper()) return Interval::entire();
+    const double q0 = a.lower() / b.lower(), q1 = a.lower() / b.upper(),
+                 q2 = a.upper() / b.lower(), q3 = a.upper() / b.upper();
+    if (std::isnan(q0) || std::isnan(q1) || std::isnan(q2) || std::isnan(q3))
+        return Interval::entire();
+    return {next_down(std::min(std::min(q0, q1), std::min(q2, q3))),
+            next_up(std::max(std::max(q0, q1), std::max(q2, q3)))};
+}
+
+}  // namespace
+
 RationalBound rational_bound(const BernsteinPoly& p_in, const BernsteinPoly& q_in) {
     CAUSTICS_CHECK(p_in.num_vars() == q_in.num_vars());
     Degrees d{};
     for (int v = 0; v < p_in.num_vars(); ++v)
         d[v] = std::max(p_in.degree(v), q_in.degree(v));
-    const BernsteinPoly p = p_in.degrees() == d ? p_in : p_in.elevate(d);
-    const BernsteinPoly q = q_in.degrees() == d ? q_in : q_in.elevate(d);
+    // Elevate only where needed (no copy when the degrees already agree).
+    std::optional<BernsteinPoly> p_up, q_up;
+    if (p_in.degrees() != d) p_up.emplace(p_in.elevate(d));
+    if (q_in.degrees() != d) q_up.emplace(q_in.elevate(d));
+    const BernsteinPoly& p = p_up ? *p_up : p_in;
+    const BernsteinPoly& q = q_up ? *q_up : q_in;
     const double ep = p.error_bound(), eq = q.error_bound();
     const RationalBound indefinite{Interval::entire(), false};
     if (!std::isfinite(ep) || !std::isfinite(eq)) return indefinite;
@@ -52,11 +75,11 @@ RationalBound rational_bound(const BernsteinPoly& p_in, const BernsteinPoly& q_i
     Interval value = Interval::empty_set();
     for (std::size_t i = 0; i < pc.size(); ++i) {
         if (!std::isfinite(pc[i])) return indefinite;
-        const Interval num = Interval(pc[i]) + Interval(-ep, ep);
-        const Interval den = Interval(qc[i]) + Interval(-eq, eq);
+        const Interval num = point_plus_error(pc[i], ep);
+        const Interval den = point_plus_error(qc[i], eq);
         // den cannot contain 0: |q_I| > e_q, and the widening is by one ulp only if
         // the endpoints sit exactly next to 0; interval division returns entire() then.
-        value = hull(value, num / den);
+        value = hull(value, divide(num, den));
     }
     if (value.is_empty() || std::isnan(value.lower()) || std::isnan(value.upper()))
         return indefinite;

@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -97,6 +99,36 @@ TEST(Interval, SpecialCases) {
               std::numeric_limits<double>::infinity());
     EXPECT_EQ(hull(Interval(0.0, 1.0), Interval(3.0, 4.0)), Interval(0.0, 4.0));
     EXPECT_TRUE(intersect(Interval(0.0, 1.0), Interval(3.0, 4.0)).is_empty());
+}
+
+// next_up / next_down agree bit for bit with std::nextafter towards +-inf.
+void expect_next_matches(double v) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double up = std::nextafter(v, inf), down = std::nextafter(v, -inf);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(next_up(v)), std::bit_cast<std::uint64_t>(up))
+        << v;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(next_down(v)),
+              std::bit_cast<std::uint64_t>(down))
+        << v;
+}
+
+TEST(Interval, NextUpDownMatchNextafter) {
+    using L = std::numeric_limits<double>;
+    const double specials[] = {0.0,          -0.0,         L::denorm_min(), -L::denorm_min(),
+                               L::min(),     -L::min(),    L::max(),        -L::max(),
+                               L::infinity(), -L::infinity(), 1.0,          -1.0,
+                               L::min() - L::denorm_min(), -(L::min() - L::denorm_min()),
+                               2.0 * L::denorm_min(), L::epsilon()};
+    for (double v : specials) expect_next_matches(v);
+    std::mt19937_64 rng(7);
+    for (int i = 0; i < 20000; ++i) {
+        // Random bit patterns cover subnormals and every exponent; skip NaNs.
+        const double v = std::bit_cast<double>(rng());
+        if (!std::isnan(v)) expect_next_matches(v);
+        expect_next_matches(random_value(rng));
+    }
+    EXPECT_TRUE(std::isnan(next_up(L::quiet_NaN())));
+    EXPECT_TRUE(std::isnan(next_down(L::quiet_NaN())));
 }
 
 }  // namespace

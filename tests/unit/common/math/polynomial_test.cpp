@@ -176,5 +176,28 @@ TEST(Polynomial, TrimmedDropsZeroSlices) {
     EXPECT_EQ(t.evaluate(pt), p.evaluate(pt));
 }
 
+// Coefficient storage (pooled per-thread blocks): shapes from tiny to beyond the cached
+// size classes survive copies, moves and reuse of freed blocks intact.
+TEST(Polynomial, StorageAcrossSizesCopiesAndMoves) {
+    for (int round = 0; round < 3; ++round) {
+        for (int deg : {0, 1, 3, 7, 12, 30, 48}) {
+            Degrees d{};
+            d[0] = deg;
+            d[1] = deg;
+            Polynomial p(2, d);
+            auto c = p.coefficients();
+            for (std::size_t i = 0; i < c.size(); ++i) c[i] = static_cast<double>(i) + 0.5;
+            const Polynomial copy = p;
+            Polynomial moved = std::move(p);
+            Polynomial sum = copy + moved;
+            ASSERT_EQ(sum.num_coefficients(), c.size());
+            for (std::size_t i = 0; i < c.size(); ++i) {
+                EXPECT_EQ(copy.coefficients()[i], static_cast<double>(i) + 0.5);
+                EXPECT_EQ(sum.coefficients()[i], 2.0 * (static_cast<double>(i) + 0.5));
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace caustics::math

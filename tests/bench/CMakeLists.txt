@@ -1,0 +1,9 @@
+# SPDX-License-Identifier: Apache-2.0
+# Benchmark commands (measurements, never timed tests).
+add_executable(caustics-bounds-bench bounds_bench.cpp)
+target_link_libraries(caustics-bounds-bench PRIVATE caustics_test_support caustics_warnings)
+# Smoke test: the harness runs end to end on a tiny scene (no timing asserted).
+add_test(NAME bounds_bench_smoke
+  COMMAND caustics-bounds-bench ${PROJECT_SOURCE_DIR}/tests/bench/scenes/plane1k_coarse.json
+          --samples 2000 --threads 1,2)
+set_tests_properties(bounds_bench_smoke PROPERTIES LABELS "bench;smoke")

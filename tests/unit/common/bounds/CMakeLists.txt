@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: Apache-2.0
+# Correctness of the caustic bounder against the brute-force oracle (tests/support).
+caustics_add_unit_test(unit_bounds_tests
+  hard_cases_test.cpp
+  mesh_conservativeness_test.cpp
+  table_compute_test.cpp)
+target_link_libraries(unit_bounds_tests PRIVATE caustics_test_support)
