@@ -48,10 +48,49 @@ double clipped_length(const Interval& r) {
     return std::max(0.0, std::min(1.0, r.upper()) - std::max(0.0, r.lower()));
 }
 
-// The irradiance bound of §4 without the reference's extra k2 factor (§11.8):
-// det J = D3 / q^3 in local coordinates with
-//   D3 = q (p_s w_t - p_t w_s) + w (p_t q_s - p_s q_t) + p (q_t w_s - q_s w_t),
-// so E = h x_u du dv |q^3 / (D3 C)| / r with C = r^2, r >= r_min.
+// First derivatives of u2 = p / q, v2 = w / q in local coordinates, and
+// D3 = q (p_s w_t - p_t w_s) + w (p_t q_s - p_s q_t) + p (q_t w_s - q_s w_t), so that
+// det J = D3 / q^3 (the reference's extra k2 factor removed, §11.8).
+struct JacobianPieces {
+    explicit JacobianPieces(const BoxPolynomials& bp)
+        : p(bp.irr_u_num), w(bp.irr_v_num), q(bp.irr_denom),
+          p_s(p.derivative(bp.s_var)), p_t(p.derivative(bp.t_var)),
+          w_s(w.derivative(bp.s_var)), w_t(w.derivative(bp.t_var)),
+          q_s(q.derivative(bp.s_var)), q_t(q.derivative(bp.t_var)),
+          d3(q * (p_s * w_t - p_t * w_s) + w * (p_t * q_s - p_s * q_t) +
+             p * (q_t * w_s - q_s * w_t)),
+          num_vars(bp.num_vars) {}
+    const Polynomial &p, &w, &q;
+    Polynomial p_s, p_t, w_s, w_t, q_s, q_t, d3;
+    int num_vars;
+};
+
+// Certifies injectivity given the sign of det J (+1/-1, 0 = unknown).
+bool certify_with_sign(const JacobianPieces& j, int det_sign) {
+    if (det_sign == 0)
+        return false;
+    // J = N / q^2 with N = [[A, B], [Cc, D]], A = p_s q - q_s p, etc.
+    const Polynomial n[2][2] = {{j.p_s * j.q - j.q_s * j.p, j.p_t * j.q - j.q_t * j.p},
+                                {j.w_s * j.q - j.q_s * j.w, j.w_t * j.q - j.q_t * j.w}};
+    std::array<double, math::k_max_vars> mid{};
+    mid.fill(0.5);
+    const std::span<const double> at(mid.data(), static_cast<std::size_t>(j.num_vars));
+    double centre[2][2];
+    for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c)
+            centre[r][c] = n[r][c].evaluate(at);  // q^2 > 0 scales J0 only
+    return certify_injective(n, centre, det_sign);
+}
+
+// Certifies a box from the signs of D3 and q (det J = D3 / q^3), without the ratio.
+bool certify_box(const JacobianPieces& j) {
+    const Interval d3 = range_of(j.d3), q = range_of(j.q);
+    if (!math::one_signed(d3) || !math::one_signed(q))
+        return false;
+    return certify_with_sign(j, (d3.lower() > 0.0) == (q.lower() > 0.0) ? 1 : -1);
+}
+
+// The irradiance bound E = h x_u du dv |q^3 / (D3 C)| / r with C = r^2, r >= r_min.
 struct IrradianceResult {
     bool bounded = false;
     double value = k_unbounded;
@@ -64,15 +103,8 @@ IrradianceResult irradiance_bound(const BoxPolynomials& bp, const Box& box,
     IrradianceResult out;
     if (!bp.irradiance_available)
         return out;
-    const Polynomial& p = bp.irr_u_num;
-    const Polynomial& w = bp.irr_v_num;
-    const Polynomial& q = bp.irr_denom;
-    const Polynomial p_s = p.derivative(bp.s_var), p_t = p.derivative(bp.t_var);
-    const Polynomial w_s = w.derivative(bp.s_var), w_t = w.derivative(bp.t_var);
-    const Polynomial q_s = q.derivative(bp.s_var), q_t = q.derivative(bp.t_var);
-    const Polynomial d3 = q * (p_s * w_t - p_t * w_s) + w * (p_t * q_s - p_s * q_t) +
-                          p * (q_t * w_s - q_s * w_t);
-    const math::RationalBound f = math::rational_bound(q * q * q, d3 * bp.light_distance2);
+    const JacobianPieces j(bp);
+    const math::RationalBound f = math::rational_bound(j.q * j.q * j.q, j.d3 * bp.light_distance2);
     if (!f.denominator_sign_definite)
         return out;
     const double lo = std::fabs(f.value.lower()), hi = std::fabs(f.value.upper());
@@ -91,19 +123,9 @@ IrradianceResult irradiance_bound(const BoxPolynomials& bp, const Box& box,
     out.bounded = out.value < k_unbounded;
     if (!try_certify || !out.bounded)
         return out;
-    // Injectivity: J = N / q^2 with N = [[A, B], [Cc, D]], A = p_s q - q_s p, etc.
-    const Polynomial n[2][2] = {{p_s * q - q_s * p, p_t * q - q_t * p},
-                                {w_s * q - q_s * w, w_t * q - q_t * w}};
-    std::array<double, math::k_max_vars> mid{};
-    mid.fill(0.5);
-    const std::span<const double> at(mid.data(), static_cast<std::size_t>(bp.num_vars));
-    double centre[2][2];
-    for (int r = 0; r < 2; ++r)
-        for (int c = 0; c < 2; ++c)
-            centre[r][c] = n[r][c].evaluate(at);  // q^2 > 0 scales J0 only
-    // det J = D3 / q^3 has the sign of F = q^3 / (D3 C) (C > 0); F one-signed here.
+    // det J = D3 / q^3 has the sign of F = q^3 / (D3 C) (C > 0).
     const int det_sign = f.value.lower() > 0.0 ? 1 : (f.value.upper() < 0.0 ? -1 : 0);
-    out.certified = det_sign != 0 && certify_injective(n, centre, det_sign);
+    out.certified = certify_with_sign(j, det_sign);
     return out;
 }
 
@@ -151,9 +173,17 @@ BoxVerdict analyze_box(const BoxPolynomials& bp, const Box& box, const TriangleC
         v.flags.sign_ambiguous = false;  // kept whole: conservative
     // ---- position bound ----
     bool resolved = false;
-    if (math::one_signed(range_of(bp.denom))) {
-        const math::RationalBound u = math::rational_bound(bp.u_num, bp.denom);
-        const math::RationalBound w = math::rational_bound(bp.v_num, bp.denom);
+    // One conversion per polynomial at the common degree (ranges at a higher degree are
+    // still enclosures, and no tighter one is lost: elevation only narrows them).
+    math::Degrees common{};
+    for (int k = 0; k < bp.num_vars; ++k)
+        common[k] = std::max({bp.u_num.degree(k), bp.v_num.degree(k), bp.denom.degree(k)});
+    const math::BernsteinPoly denom_b = math::to_bernstein(bp.denom, common);
+    if (math::one_signed(denom_b.coefficient_range())) {
+        const math::RationalBound u =
+            math::rational_bound(math::to_bernstein(bp.u_num, common), denom_b);
+        const math::RationalBound w =
+            math::rational_bound(math::to_bernstein(bp.v_num, common), denom_b);
         resolved = u.denominator_sign_definite && w.denominator_sign_definite;
         v.u2 = u.value;
         v.v2 = w.value;
@@ -180,8 +210,8 @@ BoxVerdict analyze_box(const BoxPolynomials& bp, const Box& box, const TriangleC
             v.action = BoxAction::split;
             // Certify the box before splitting it, so that its leaves share one
             // sub-domain: fewer, larger sub-domains give tighter sums.
-            if (try_certify && resolved)
-                v.flags.certified = irradiance_bound(bp, box, tc, true).certified;
+            if (try_certify && resolved && bp.irradiance_available)
+                v.flags.certified = certify_box(JacobianPieces(bp));
             return v;
         }
         if (!resolved)
