@@ -10,6 +10,8 @@
 #include <system_error>
 #include <vector>
 
+#include <unistd.h>
+
 #include "client/cli/bounds_report.h"
 #include "client/cli/scene_summary.h"
 #include "common/bounds/table_compute.h"
@@ -118,7 +120,8 @@ Options parse_options(int argc, char** argv) {
 // Writes the CSV to a temporary file next to `path`, then renames it into place, so a
 // failure never leaves a partial file behind.
 bool write_csv_file(const std::string& path, const std::vector<caustics::table::Table>& tables) {
-    const std::string temporary = path + ".tmp";
+    // A name no user file is likely to have: OUT.csv.tmp.<pid>.
+    const std::string temporary = path + ".tmp." + std::to_string(::getpid());
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) {
@@ -142,6 +145,8 @@ bool write_csv_file(const std::string& path, const std::vector<caustics::table::
     std::error_code ec;
     std::filesystem::rename(temporary, path, ec);
     if (ec) {
+        std::error_code ignored;
+        std::filesystem::remove(temporary, ignored);
         std::fprintf(stderr, "caustics-bounds: error: %s: %s\n", path.c_str(),
                      ec.message().c_str());
         return false;

@@ -14,6 +14,11 @@ namespace caustics::scene {
 
 namespace {
 
+// Returns the plural of a kind of OBJ element ("vertex" -> "vertices", "normal" -> "normals").
+std::string plural(std::string_view kind) {
+    return kind == "vertex" ? std::string("vertices") : std::string(kind) + "s";
+}
+
 using geometry::Mesh;
 
 // One input line split into whitespace-separated tokens.
@@ -121,7 +126,7 @@ private:
             return error(std::string(kind) + " index " + std::to_string(value) +
                          " in face corner \"" + std::string(corner) +
                          "\" is out of range (" + std::to_string(count) + " " +
-                         std::string(kind) + "s defined so far)");
+                         plural(kind) + " defined so far)");
         return static_cast<std::uint32_t>(resolved);
     }
 

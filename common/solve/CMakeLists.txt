@@ -1,0 +1,2 @@
+# SPDX-License-Identifier: Apache-2.0
+target_sources(caustics_common PRIVATE specular_solve.cpp path_geometry.cpp)
