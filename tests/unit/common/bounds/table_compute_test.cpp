@@ -143,5 +143,65 @@ TEST(TableCompute, WholeSceneTablesCoverSampledPaths) {
     }
 }
 
+
+// Two point lights and two receivers: one table per (light, receiver), in light-major
+// order, each covering the paths of its own light and receiver.
+constexpr const char* k_two_by_two = R"({
+  "format": "caustics-scene/1",
+  "lights": [{"type": "point", "position": [0.3, -0.5, 1.5], "intensity": [10, 10, 10]},
+             {"type": "point", "position": [-0.4, 0.2, 2.0], "intensity": [5, 5, 5]}],
+  "materials": {
+    "mirror": {"type": "conductor", "eta": [0.2, 0.2, 0.2], "k": [3, 3, 3]},
+    "wall": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}
+  },
+  "objects": [
+    {"mesh": "plane_low.obj", "material": "mirror"},
+    {"quad": {"origin": [-6, -6, 3], "edge_u": [12, 0, 0], "edge_v": [0, 12, 0]},
+     "material": "wall", "receiver": true},
+    {"quad": {"origin": [-3, -3, 5], "edge_u": [6, 0, 0], "edge_v": [0, 6, 0]},
+     "material": "wall", "receiver": true}
+  ],
+  "caustics": {"grid_resolution": 32, "alpha": 4.0, "sigma": 1e-3, "min_box": 1e-2}
+})";
+
+TEST(TableCompute, EveryLightAndReceiverGetsItsOwnTable) {
+    auto sc = scene::parse_scene(k_two_by_two, CAUSTICS_SHARED_MESHES, "two_by_two.json");
+    ASSERT_TRUE(sc.has_value()) << sc.error().message;
+    ComputeOptions opt;
+    opt.progress = false;
+    auto res = compute_tables(*sc, opt);
+    ASSERT_TRUE(res.has_value());
+    ASSERT_EQ(res->tables.size(), 4u);
+    const auto& mesh = sc->mesh_of(0);
+    for (std::size_t k = 0; k < 4; ++k) {
+        const table::Table& tab = res->tables[k];
+        const std::uint32_t light = static_cast<std::uint32_t>(k / 2);
+        const std::uint32_t receiver = static_cast<std::uint32_t>(k % 2);
+        EXPECT_EQ(tab.header().light, light);
+        EXPECT_EQ(tab.header().receiver, receiver);
+        ct::OracleSetup setup;
+        setup.light = sc->lights[light].position;
+        setup.receiver = sc->receivers[receiver].quad;
+        setup.res = 32;
+        ct::SampleStats ss;
+        const auto samples =
+            ct::sample_paths(ct::triangle_refs(mesh, 0), setup, 20000, 700 + k, {}, &ss);
+        EXPECT_GT(ss.admissible, 500u) << "table " << k;
+        std::size_t violations = 0;
+        for (const auto& s : samples) {
+            const auto e = tab.find(static_cast<std::uint32_t>(s.cell.i),
+                                    static_cast<std::uint32_t>(s.cell.j),
+                                    static_cast<std::uint32_t>(s.triangle));
+            if (!e || (s.irradiance.reliable &&
+                       s.irradiance.value - s.irradiance.error > e->bound))
+                ++violations;
+        }
+        EXPECT_EQ(violations, 0u) << "light " << light << " receiver " << receiver;
+    }
+    // The keys differ: light and receiver are part of what is hashed.
+    EXPECT_NE(res->tables[0].header().key, res->tables[1].header().key);
+    EXPECT_NE(res->tables[0].header().key, res->tables[2].header().key);
+}
+
 }  // namespace
 }  // namespace caustics::bounds
