@@ -36,7 +36,7 @@ packages=(
   libsqlite3-dev sqlite3 libglm-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtinyobjloader-dev
-  libxxhash-dev libexpected-dev
+  libxxhash-dev libexpected-dev zlib1g-dev
 )
 
 if [ "$install" = 1 ]; then
