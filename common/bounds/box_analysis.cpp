@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "common/math/bernstein.h"
+#include "common/math/poly2.h"
 #include "common/math/rational_bound.h"
 
 namespace caustics::bounds {
@@ -65,6 +66,81 @@ struct JacobianPieces {
     int num_vars;
 };
 
+// The same pieces for a two-variable box (the reflection chain) on the stack: the same
+// operations in the same order as JacobianPieces (math::detail::P2 is bit-identical).
+using math::detail::P2;
+
+struct JacobianPieces2 {
+    explicit JacobianPieces2(const BoxPolynomials& bp, bool with_d3 = true)
+        : p(math::detail::p2_from(bp.irr_u_num)), w(math::detail::p2_from(bp.irr_v_num)),
+          q(math::detail::p2_from(bp.irr_denom)) {
+        using math::detail::p2_derivative;
+        p_s = p2_derivative(p, 0);
+        p_t = p2_derivative(p, 1);
+        w_s = p2_derivative(w, 0);
+        w_t = p2_derivative(w, 1);
+        q_s = p2_derivative(q, 0);
+        q_t = p2_derivative(q, 1);
+        if (with_d3)
+            compute_d3();
+    }
+    void compute_d3() {
+        d3 = q * (p_s * w_t - p_t * w_s) + w * (p_t * q_s - p_s * q_t) +
+             p * (q_t * w_s - q_s * w_t);
+    }
+    P2 p, w, q;
+    P2 p_s, p_t, w_s, w_t, q_s, q_t, d3;
+};
+
+Interval range_of(const P2& p) { return math::detail::p2_to_bernstein(p).coefficient_range(); }
+
+// certify_injective for P2 numerators (same operations).
+bool certify_injective2(const P2 n[2][2], const double centre[2][2], int det_sign) {
+    const double c0x = centre[0][0], c0y = centre[1][0];
+    const double c1x = centre[0][1], c1y = centre[1][1];
+    const double det_m = c0x * c1y - c0y * c1x;
+    const double det_err = 4.0 * std::numeric_limits<double>::epsilon() *
+                           (std::fabs(c0x * c1y) + std::fabs(c0y * c1x));
+    if (!std::isfinite(det_m) || !(std::fabs(det_m) > det_err) ||
+        (det_m > 0.0) != (det_sign > 0))
+        return false;
+    const double scale0 = std::max(std::fabs(c0x), std::fabs(c0y));
+    const double scale1 = std::max(std::fabs(c1x), std::fabs(c1y));
+    if (!(scale0 > 0.0) || !(scale1 > 0.0))
+        return false;
+    const P2 k00 = n[0][0] * (c0x / scale0) + n[1][0] * (c0y / scale0);
+    if (!(range_of(k00).lower() > 0.0))
+        return false;
+    const P2 k11 = n[0][1] * (c1x / scale1) + n[1][1] * (c1y / scale1);
+    return range_of(k11).lower() > 0.0;
+}
+
+bool certify_with_sign(const JacobianPieces2& j, int det_sign) {
+    if (det_sign == 0)
+        return false;
+    const P2 n[2][2] = {{j.p_s * j.q - j.q_s * j.p, j.p_t * j.q - j.q_t * j.p},
+                        {j.w_s * j.q - j.q_s * j.w, j.w_t * j.q - j.q_t * j.w}};
+    double centre[2][2];
+    for (int r = 0; r < 2; ++r)
+        for (int c = 0; c < 2; ++c)
+            centre[r][c] = math::detail::p2_evaluate(n[r][c], 0.5, 0.5);
+    return certify_injective2(n, centre, det_sign);
+}
+
+// certify_box for a two-variable box; D3 is formed only once q is known to be
+// one-signed (otherwise the answer is false either way).
+bool certify_box2(const BoxPolynomials& bp) {
+    JacobianPieces2 j(bp, false);
+    const Interval q = range_of(j.q);
+    if (!math::one_signed(q))
+        return false;
+    j.compute_d3();
+    const Interval d3 = range_of(j.d3);
+    if (!math::one_signed(d3))
+        return false;
+    return certify_with_sign(j, (d3.lower() > 0.0) == (q.lower() > 0.0) ? 1 : -1);
+}
+
 // Certifies injectivity given the sign of det J (+1/-1, 0 = unknown).
 bool certify_with_sign(const JacobianPieces& j, int det_sign) {
     if (det_sign == 0)
@@ -98,13 +174,35 @@ struct IrradianceResult {
     bool certified = false;
 };
 
-IrradianceResult irradiance_bound(const BoxPolynomials& bp, const Box& box,
-                                  const TriangleConstants& tc, bool try_certify) {
+math::RationalBound irradiance_ratio(const JacobianPieces& j, const BoxPolynomials& bp) {
+    return math::rational_bound(j.q * j.q * j.q, j.d3 * bp.light_distance2);
+}
+
+math::RationalBound irradiance_ratio(const JacobianPieces2& j, const BoxPolynomials& bp) {
+    const P2 den = j.d3 * math::detail::p2_from(bp.light_distance2);
+    // The common degree of rational_bound (q^3 has degrees 3 deg q: degrees add).
+    const int ds = std::max(3 * j.q.ds, den.ds), dt = std::max(3 * j.q.dt, den.dt);
+    const math::BernsteinPoly den_b = math::detail::p2_to_bernstein(den, ds, dt);
+    // rational_bound's sign test on the denominator first: when it fails the result is
+    // indefinite whatever the numerator, so q^3 is not formed.
+    const double eq = den_b.error_bound();
+    const auto qc = den_b.coefficients();
+    const bool positive = qc[0] > 0.0;
+    bool definite = std::isfinite(eq);
+    for (double v : qc)
+        definite = definite && std::isfinite(v) && (positive ? v > eq : v < -eq);
+    if (!definite)
+        return {};
+    const P2 num = j.q * j.q * j.q;
+    return math::rational_bound(math::detail::p2_to_bernstein(num, ds, dt), den_b);
+}
+
+template <typename Pieces>
+IrradianceResult irradiance_bound_with(const BoxPolynomials& bp, const Box& box,
+                                       const TriangleConstants& tc, bool try_certify) {
     IrradianceResult out;
-    if (!bp.irradiance_available)
-        return out;
-    const JacobianPieces j(bp);
-    const math::RationalBound f = math::rational_bound(j.q * j.q * j.q, j.d3 * bp.light_distance2);
+    const Pieces j(bp);
+    const math::RationalBound f = irradiance_ratio(j, bp);
     if (!f.denominator_sign_definite)
         return out;
     const double lo = std::fabs(f.value.lower()), hi = std::fabs(f.value.upper());
@@ -127,6 +225,15 @@ IrradianceResult irradiance_bound(const BoxPolynomials& bp, const Box& box,
     const int det_sign = f.value.lower() > 0.0 ? 1 : (f.value.upper() < 0.0 ? -1 : 0);
     out.certified = certify_with_sign(j, det_sign);
     return out;
+}
+
+IrradianceResult irradiance_bound(const BoxPolynomials& bp, const Box& box,
+                                  const TriangleConstants& tc, bool try_certify) {
+    if (!bp.irradiance_available)
+        return {};
+    if (bp.num_vars == 2 && bp.s_var == 0 && bp.t_var == 1)
+        return irradiance_bound_with<JacobianPieces2>(bp, box, tc, try_certify);
+    return irradiance_bound_with<JacobianPieces>(bp, box, tc, try_certify);
 }
 
 }  // namespace
@@ -211,7 +318,9 @@ BoxVerdict analyze_box(const BoxPolynomials& bp, const Box& box, const TriangleC
             // Certify the box before splitting it, so that its leaves share one
             // sub-domain: fewer, larger sub-domains give tighter sums.
             if (try_certify && resolved && bp.irradiance_available)
-                v.flags.certified = certify_box(JacobianPieces(bp));
+                v.flags.certified = bp.num_vars == 2 && bp.s_var == 0 && bp.t_var == 1
+                                        ? certify_box2(bp)
+                                        : certify_box(JacobianPieces(bp));
             return v;
         }
         if (!resolved)

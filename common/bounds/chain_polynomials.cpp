@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "common/math/bernstein.h"
+#include "common/math/poly2.h"
 #include "common/math/remainder.h"
 
 namespace caustics::bounds {
@@ -107,36 +108,110 @@ ReceiverMap receiver_map(const PolyVec3& x1, const PolyVec3& d1,
     return m;
 }
 
+
+// ---- The reflection chain on the stack (math::detail::P2): the same operations, in
+// the same order, with the same error bounds as the generic helpers above. ----
+using math::detail::P2;
+
+struct V3 {
+    P2 x, y, z;
+};
+
+P2 dot2(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+P2 dot2(const V3& a, const Vec3& c) { return a.x * c.x + a.y * c.y + a.z * c.z; }
+V3 scale2(const V3& a, const P2& f) { return {a.x * f, a.y * f, a.z * f}; }
+V3 sub2(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 sub2(const V3& a, const Vec3& c) { return {a.x - c.x, a.y - c.y, a.z - c.z}; }
+
+P2 mixed2(const V3& a, const Vec3& c, const Vec3& e) {
+    const Vec3 ce = glm::cross(c, e);
+    P2 r = dot2(a, ce);
+    const Vec3 ac = glm::abs(c), ae = glm::abs(e);
+    const Vec3 err = 2.0 * k_eps * Vec3(ac.y * ae.z + ac.z * ae.y, ac.z * ae.x + ac.x * ae.z,
+                                        ac.x * ae.y + ac.y * ae.x);
+    const P2* comps[3] = {&a.x, &a.y, &a.z};
+    double propagated = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        double norm = comps[k]->err;
+        const int n = comps[k]->size();
+        for (int i = 0; i < n; ++i)
+            norm += std::fabs(comps[k]->c[i]);
+        propagated += norm * err[k];
+    }
+    math::detail::p2_add_error(r, propagated * (1.0 + 8.0 * k_eps));
+    return r;
+}
+
+V3 affine2(const Vec3& base, const Vec3& e1, const Vec3& e2, const Box& box) {
+    const Vec3 c0 = base + box.u0 * e1 + box.v0 * e2;
+    const Vec3 cs = box.du * e1, ct = box.dv * e2;
+    const Vec3 err = 3.0 * k_eps *
+                     (glm::abs(base) + glm::abs(box.u0 * e1) + glm::abs(box.v0 * e2) +
+                      glm::abs(cs) + glm::abs(ct));
+    V3 out;
+    P2* comps[3] = {&out.x, &out.y, &out.z};
+    for (int k = 0; k < 3; ++k) {
+        P2& p = *comps[k];
+        math::detail::p2_zero(p, 1, 1);
+        p.c[0] = c0[k];  // exponent (0, 0)
+        p.c[2] = cs[k];  // (1, 0)
+        p.c[1] = ct[k];  // (0, 1)
+        math::detail::p2_add_error(p, err[k]);
+    }
+    return out;
+}
+
+struct ReceiverMap2 {
+    P2 u_num, v_num, denom, tau_num;
+};
+
+void receiver_map2(const V3& x1, const V3& d1, const geometry::Receiver& rc,
+                   ReceiverMap2* m) {
+    const V3 o = sub2(x1, rc.origin);
+    m->denom = mixed2(d1, rc.edge_v, rc.edge_u);
+    const Vec3& ev = rc.edge_v;
+    const V3 d1_x_ev{d1.y * ev.z - d1.z * ev.y, d1.z * ev.x - d1.x * ev.z,
+                     d1.x * ev.y - d1.y * ev.x};
+    m->u_num = dot2(o, d1_x_ev);
+    const Vec3& eu = rc.edge_u;
+    const V3 o_x_eu{o.y * eu.z - o.z * eu.y, o.z * eu.x - o.x * eu.z,
+                    o.x * eu.y - o.y * eu.x};
+    m->v_num = dot2(o_x_eu, d1);
+    m->tau_num = mixed2(o, rc.edge_u, rc.edge_v);
+}
+
 }  // namespace
 
 BoxPolynomials reflection_polynomials(const SpecularTriangle& tri, const Box& box,
                                       const Vec3& light, const geometry::Receiver& receiver) {
+    using math::detail::p2_to;
     BoxPolynomials out;
     out.num_vars = 2;
     out.s_var = 0;
     out.t_var = 1;
-    const PolyVec3 x1 = affine(2, 0, 1, tri.p0, tri.e1, tri.e2, box);
-    const PolyVec3 n1 = affine(2, 0, 1, tri.n0, tri.dn1, tri.dn2, box);
-    const PolyVec3 d0 = sub(x1, light);
+    const V3 x1 = affine2(tri.p0, tri.e1, tri.e2, box);
+    const V3 n1 = affine2(tri.n0, tri.dn1, tri.dn2, box);
+    const V3 d0 = sub2(x1, light);
     // d1 = d0 (n1 . n1) - 2 n1 (n1 . d0): the mirror direction scaled by |n1|^2 (§2).
-    const Polynomial nn = dot(n1, n1);
-    const Polynomial nd = dot(n1, d0);
-    const PolyVec3 d1 = sub(scale(d0, nn), scale(n1, nd * 2.0));
-    ReceiverMap map = receiver_map(x1, d1, receiver);
+    const P2 nn = dot2(n1, n1);
+    const P2 nd = dot2(n1, d0);
+    const V3 d1 = sub2(scale2(d0, nn), scale2(n1, nd * 2.0));
+    ReceiverMap2 map;
+    receiver_map2(x1, d1, receiver, &map);
     // s0 = -(n1 . d0): light on the shading-normal side. s1 = tau_num * k2 ~ sign(tau).
     // s2 = -(g . d0)(g . n1): light on the geometric side the shading normal points to.
     const Vec3 g = glm::cross(tri.e1, tri.e2);
-    out.validity[0] = -nd;
-    out.validity[1] = map.tau_num * map.denom;
-    out.validity[2] = -(dot(d0, g) * dot(n1, g));
+    out.validity[0] = p2_to(-nd);
+    out.validity[1] = p2_to(map.tau_num * map.denom);
+    out.validity[2] = p2_to(-(dot2(d0, g) * dot2(n1, g)));
     out.validity_count = 3;
-    out.light_distance2 = dot(d0, d0);
-    out.irr_u_num = map.u_num;
-    out.irr_v_num = map.v_num;
-    out.irr_denom = map.denom;
-    out.u_num = std::move(map.u_num);
-    out.v_num = std::move(map.v_num);
-    out.denom = std::move(map.denom);
+    out.light_distance2 = p2_to(dot2(d0, d0));
+    out.u_num = p2_to(map.u_num);
+    out.v_num = p2_to(map.v_num);
+    out.denom = p2_to(map.denom);
+    out.irr_u_num = out.u_num;
+    out.irr_v_num = out.v_num;
+    out.irr_denom = out.denom;
     return out;
 }
 

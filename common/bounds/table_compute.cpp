@@ -71,11 +71,16 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     const auto& receiver = scene.receivers[static_cast<std::size_t>(spec.receiver)].quad;
     const int threads = options.threads > 0 ? options.threads : default_thread_count();
     const int workers = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
-    std::vector<table::TableShard> shards;
-    std::vector<TriangleStats> stats(static_cast<std::size_t>(workers));
-    std::vector<double> busy(static_cast<std::size_t>(workers), 0.0);
+    // Per-worker state, each on its own cache lines (no false sharing between workers).
+    struct alignas(128) Worker {
+        table::TableShard shard;
+        TriangleStats stats;
+        double busy = 0.0;
+    };
+    std::vector<Worker> worker_state;
+    worker_state.reserve(static_cast<std::size_t>(workers));
     for (int w = 0; w < workers; ++w)
-        shards.push_back(builder.make_shard());
+        worker_state.push_back(Worker{builder.make_shard(), {}, 0.0});
     const std::string label = "bounds " + std::string(scene::chain_name(spec.chain)) +
                               " light " + std::to_string(spec.light) + " receiver " +
                               std::to_string(spec.receiver);
@@ -88,16 +93,17 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
         job.triangle = specular_triangle(mesh, item.triangle);
         job.chain = spec.chain;
         job.ior = scene.material_of(static_cast<std::size_t>(item.object)).ior;
-        auto& st = stats[static_cast<std::size_t>(w)];
+        Worker& ws = worker_state[static_cast<std::size_t>(w)];
+        auto& st = ws.stats;
         const std::vector<CellBound> cells =
             options.max_only
                 ? bound_triangle_max_only(job, light, receiver, res, params, &st)
                 : bound_triangle(job, light, receiver, res, params, &st);
-        auto& shard = shards[static_cast<std::size_t>(w)];
+        auto& shard = ws.shard;
         for (const CellBound& c : cells)
             shard.add(static_cast<std::uint32_t>(c.i), static_cast<std::uint32_t>(c.j),
                       item.tuple, c.bound);
-        busy[static_cast<std::size_t>(w)] += seconds_since(t0);
+        ws.busy += seconds_since(t0);
         bar.advance();
     });
     bar.finish();
@@ -106,9 +112,10 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     r.spec = spec;
     r.triangles = items.size();
     for (int w = 0; w < workers; ++w) {
-        builder.merge(std::move(shards[static_cast<std::size_t>(w)]));
-        r.stats += stats[static_cast<std::size_t>(w)];
-        r.triangle_seconds += busy[static_cast<std::size_t>(w)];
+        Worker& ws = worker_state[static_cast<std::size_t>(w)];
+        builder.merge(std::move(ws.shard));
+        r.stats += ws.stats;
+        r.triangle_seconds += ws.busy;
     }
     table::Table table = builder.finalize(static_cast<unsigned>(threads));
     r.seconds = seconds_since(start);

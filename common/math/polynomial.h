@@ -11,6 +11,10 @@
 
 namespace caustics::math {
 
+namespace detail {
+struct PolynomialAccess;  // internal fast paths (poly2.cpp)
+}
+
 // Most variables a polynomial may have (s, t plus remainder variables).
 inline constexpr int k_max_vars = 6;
 // Largest degree per variable (binomial coefficients stay exact doubles up to here).
@@ -85,6 +89,7 @@ private:
     friend Polynomial operator-(const Polynomial& a, const Polynomial& b);
     friend Polynomial operator*(const Polynomial& a, const Polynomial& b);
     friend Polynomial add_scaled(const Polynomial& a, const Polynomial& b, double sb);
+    friend struct detail::PolynomialAccess;
 
     std::size_t offset(std::span<const int> exponents) const;
 

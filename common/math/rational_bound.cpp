@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "common/util/check.h"
@@ -30,23 +31,6 @@ RationalBound rational_bound(const Polynomial& p, const Polynomial& q) {
     return rational_bound(to_bernstein(p, d), to_bernstein(q, d));
 }
 
-namespace {
-
-// Interval(c) + Interval(-e, e) for finite c and e >= 0 (see interval.cpp).
-Interval point_plus_error(double c, double e) { return {next_down(c - e), next_up(c + e)}; }
-
-// a / b exactly as Interval's operator/ for non-empty a and b, inlined for the loop.
-Interval divide(const Interval& a, const Interval& b) {
-    if (b.lower() <= 0.0 && 0.0 <= b.upper()) return Interval::entire();
-    const double q0 = a.lower() / b.lower(), q1 = a.lower() / b.upper(),
-                 q2 = a.upper() / b.lower(), q3 = a.upper() / b.upper();
-    if (std::isnan(q0) || std::isnan(q1) || std::isnan(q2) || std::isnan(q3))
-        return Interval::entire();
-    return {next_down(std::min(std::min(q0, q1), std::min(q2, q3))),
-            next_up(std::max(std::max(q0, q1), std::max(q2, q3)))};
-}
-
-}  // namespace
 
 RationalBound rational_bound(const BernsteinPoly& p_in, const BernsteinPoly& q_in) {
     CAUSTICS_CHECK(p_in.num_vars() == q_in.num_vars());
@@ -72,15 +56,48 @@ RationalBound rational_bound(const BernsteinPoly& p_in, const BernsteinPoly& q_i
         if (!std::isfinite(v)) return indefinite;
         if (positive ? !(v > eq) : !(v < -eq)) return indefinite;
     }
-    Interval value = Interval::empty_set();
+    // hull_I divide(num_I, den_I), computed without forming the intervals: next_down /
+    // next_up are monotone, so the hull of the rounded quotients is the rounded min / max
+    // of the raw quotients (bit-identical to rounding each one; neither can return -0
+    // resp. +0 from a lower resp. upper end, see interval.h). A den_I containing 0 or a
+    // NaN quotient makes divide() return entire(), which the hull keeps, and the result
+    // is indefinite; so is a non-finite numerator coefficient.
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < pc.size(); ++i) {
         if (!std::isfinite(pc[i])) return indefinite;
-        const Interval num = point_plus_error(pc[i], ep);
-        const Interval den = point_plus_error(qc[i], eq);
-        // den cannot contain 0: |q_I| > e_q, and the widening is by one ulp only if
-        // the endpoints sit exactly next to 0; interval division returns entire() then.
-        value = hull(value, divide(num, den));
+        const double nl = next_down(pc[i] - ep), nu = next_up(pc[i] + ep);
+        const double dl = next_down(qc[i] - eq), du = next_up(qc[i] + eq);
+        if (dl <= 0.0 && 0.0 <= du) return indefinite;
+        if (std::isfinite(nl) && std::isfinite(nu) && std::isfinite(dl) && std::isfinite(du)) {
+            // All four ends finite and 0 outside [dl, du]: no quotient is NaN, and as a
+            // correctly rounded quotient is monotone in each operand, the least and
+            // greatest of the four are the rounded exact extremes, whose operands follow
+            // from the signs (the same values the four divisions would give).
+            // The sign of the denominator is the same for every I (tested above), so
+            // only the operand selections depend on the data (selects, not branches).
+            // Positive den: min = nl / (nl >= 0 ? du : dl), max = nu / (nu >= 0 ? dl : du);
+            // negative den: min = nu / (nu >= 0 ? du : dl), max = nl / (nl >= 0 ? dl : du)
+            // (at a zero numerator both choices give the same +-0).
+            double qmin, qmax;
+            if (positive) {
+                qmin = nl / (nl >= 0.0 ? du : dl);
+                qmax = nu / (nu >= 0.0 ? dl : du);
+            } else {
+                qmin = nu / (nu >= 0.0 ? du : dl);
+                qmax = nl / (nl >= 0.0 ? dl : du);
+            }
+            lo = std::min(lo, qmin);
+            hi = std::max(hi, qmax);
+            continue;
+        }
+        const double q0 = nl / dl, q1 = nl / du, q2 = nu / dl, q3 = nu / du;
+        if (std::isnan(q0) || std::isnan(q1) || std::isnan(q2) || std::isnan(q3))
+            return indefinite;
+        lo = std::min(lo, std::min(std::min(q0, q1), std::min(q2, q3)));
+        hi = std::max(hi, std::max(std::max(q0, q1), std::max(q2, q3)));
     }
+    Interval value = pc.empty() ? Interval::empty_set() : Interval(next_down(lo), next_up(hi));
     if (value.is_empty() || std::isnan(value.lower()) || std::isnan(value.upper()))
         return indefinite;
     // An entire() quotient (see above) means the sign could not be certified either.
