@@ -94,24 +94,30 @@ struct JacobianPieces2 {
 
 Interval range_of(const P2& p) { return math::detail::p2_to_bernstein(p).coefficient_range(); }
 
-// certify_injective for P2 numerators (same operations).
-bool certify_injective2(const P2 n[2][2], const double centre[2][2], int det_sign) {
+// The Gale-Nikaido test of certify_injective (see box_analysis.h), for either polynomial
+// type (the generic Polynomial or the fixed-size two-variable kernel P2).
+template <typename Poly>
+bool certify_injective_impl(const Poly n[2][2], const double centre[2][2], int det_sign) {
+    // Columns of J0 (scaled by q^2 > 0): c0 = N e0, c1 = N e1 at the centre.
     const double c0x = centre[0][0], c0y = centre[1][0];
     const double c1x = centre[0][1], c1y = centre[1][1];
+    // det M = c0x c1y - c0y c1x with a rigorous sign (error of the two products and the
+    // difference, all < 4 eps of the summed magnitudes).
     const double det_m = c0x * c1y - c0y * c1x;
     const double det_err = 4.0 * std::numeric_limits<double>::epsilon() *
                            (std::fabs(c0x * c1y) + std::fabs(c0y * c1x));
     if (!std::isfinite(det_m) || !(std::fabs(det_m) > det_err) ||
         (det_m > 0.0) != (det_sign > 0))
         return false;
+    // (M J)00 = c0 . J e0 > 0 and (M J)11 = c1 . J e1 > 0 on the box (times q^2 > 0).
     const double scale0 = std::max(std::fabs(c0x), std::fabs(c0y));
     const double scale1 = std::max(std::fabs(c1x), std::fabs(c1y));
     if (!(scale0 > 0.0) || !(scale1 > 0.0))
         return false;
-    const P2 k00 = n[0][0] * (c0x / scale0) + n[1][0] * (c0y / scale0);
+    const Poly k00 = n[0][0] * (c0x / scale0) + n[1][0] * (c0y / scale0);
     if (!(range_of(k00).lower() > 0.0))
         return false;
-    const P2 k11 = n[0][1] * (c1x / scale1) + n[1][1] * (c1y / scale1);
+    const Poly k11 = n[0][1] * (c1x / scale1) + n[1][1] * (c1y / scale1);
     return range_of(k11).lower() > 0.0;
 }
 
@@ -124,7 +130,7 @@ bool certify_with_sign(const JacobianPieces2& j, int det_sign) {
     for (int r = 0; r < 2; ++r)
         for (int c = 0; c < 2; ++c)
             centre[r][c] = math::detail::p2_evaluate(n[r][c], 0.5, 0.5);
-    return certify_injective2(n, centre, det_sign);
+    return certify_injective_impl(n, centre, det_sign);
 }
 
 // certify_box for a two-variable box; D3 is formed only once q is known to be
@@ -240,26 +246,7 @@ IrradianceResult irradiance_bound(const BoxPolynomials& bp, const Box& box,
 
 bool certify_injective(const Polynomial jacobian_numerator[2][2], const double centre[2][2],
                        int det_sign) {
-    const auto* n = jacobian_numerator;
-    // Columns of J0 (scaled by q^2 > 0): c0 = N e0, c1 = N e1 at the centre.
-    const double c0x = centre[0][0], c0y = centre[1][0];
-    const double c1x = centre[0][1], c1y = centre[1][1];
-    // det M = c0x c1y - c0y c1x with a rigorous sign (error of the two products and the
-    // difference, all < 4 eps of the summed magnitudes).
-    const double det_m = c0x * c1y - c0y * c1x;
-    const double det_err = 4.0 * std::numeric_limits<double>::epsilon() *
-                           (std::fabs(c0x * c1y) + std::fabs(c0y * c1x));
-    if (!std::isfinite(det_m) || !(std::fabs(det_m) > det_err) ||
-        (det_m > 0.0) != (det_sign > 0))
-        return false;
-    // (M J)00 = c0 . J e0 > 0 and (M J)11 = c1 . J e1 > 0 on the box (times q^2 > 0).
-    const double scale0 = std::max(std::fabs(c0x), std::fabs(c0y));
-    const double scale1 = std::max(std::fabs(c1x), std::fabs(c1y));
-    if (!(scale0 > 0.0) || !(scale1 > 0.0))
-        return false;
-    const Polynomial k00 = n[0][0] * (c0x / scale0) + n[1][0] * (c0y / scale0);
-    const Polynomial k11 = n[0][1] * (c1x / scale1) + n[1][1] * (c1y / scale1);
-    return range_of(k00).lower() > 0.0 && range_of(k11).lower() > 0.0;
+    return certify_injective_impl(jacobian_numerator, centre, det_sign);
 }
 
 BoxVerdict analyze_box(const BoxPolynomials& bp, const Box& box, const TriangleConstants& tc,
