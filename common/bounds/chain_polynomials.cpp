@@ -18,43 +18,65 @@ using math::Polynomial;
 
 constexpr double k_eps = std::numeric_limits<double>::epsilon();
 
-// A vector of three polynomials (one per coordinate).
+// A vector of three polynomials (one per coordinate), for either polynomial type: the
+// generic Polynomial (T, 4 variables) or the fixed-size two-variable kernel P2 (R). The
+// helpers below run the same operations in the same order for both.
+template <typename P>
 struct PolyVec3 {
-    Polynomial x, y, z;
+    P x, y, z;
 };
 
-Polynomial dot(const PolyVec3& a, const PolyVec3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-Polynomial dot(const PolyVec3& a, const Vec3& c) { return a.x * c.x + a.y * c.y + a.z * c.z; }
+template <typename P>
+P dot(const PolyVec3<P>& a, const PolyVec3<P>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <typename P>
+P dot(const PolyVec3<P>& a, const Vec3& c) { return a.x * c.x + a.y * c.y + a.z * c.z; }
+template <typename P>
+PolyVec3<P> scale(const PolyVec3<P>& a, const P& f) { return {a.x * f, a.y * f, a.z * f}; }
+template <typename P>
+PolyVec3<P> sub(const PolyVec3<P>& a, const PolyVec3<P>& b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <typename P>
+PolyVec3<P> sub(const PolyVec3<P>& a, const Vec3& c) { return {a.x - c.x, a.y - c.y, a.z - c.z}; }
 
-PolyVec3 scale(const PolyVec3& a, const Polynomial& f) { return {a.x * f, a.y * f, a.z * f}; }
-PolyVec3 sub(const PolyVec3& a, const PolyVec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-PolyVec3 sub(const PolyVec3& a, const Vec3& c) { return {a.x - c.x, a.y - c.y, a.z - c.z}; }
+// ||p||_1 plus p's error bound, and adding to the error bound, per polynomial type.
+double l1_with_error(const Polynomial& p) {
+    double norm = p.error_bound();
+    for (double coefficient : p.coefficients())
+        norm += std::fabs(coefficient);
+    return norm;
+}
+double l1_with_error(const math::detail::P2& p) {
+    double norm = p.err;
+    for (int i = 0, n = p.size(); i < n; ++i)
+        norm += std::fabs(p.c[i]);
+    return norm;
+}
+void add_error(Polynomial& p, double e) { p.add_error_bound(e); }
+void add_error(math::detail::P2& p, double e) { math::detail::p2_add_error(p, e); }
 
 // a . (c x e) for a polynomial vector a and constant vectors c, e. The rounding of the
 // constant c x e (<= 2 eps (|c_j e_k| + |c_k e_j|) per component) is added to the
 // result's error bound as sum_k ||a_k||_1 err_k.
-Polynomial mixed(const PolyVec3& a, const Vec3& c, const Vec3& e) {
+template <typename P>
+P mixed(const PolyVec3<P>& a, const Vec3& c, const Vec3& e) {
     const Vec3 ce = glm::cross(c, e);
-    Polynomial r = dot(a, ce);
+    P r = dot(a, ce);
     const Vec3 ac = glm::abs(c), ae = glm::abs(e);
     const Vec3 err = 2.0 * k_eps * Vec3(ac.y * ae.z + ac.z * ae.y, ac.z * ae.x + ac.x * ae.z,
                                         ac.x * ae.y + ac.y * ae.x);
-    const Polynomial* comps[3] = {&a.x, &a.y, &a.z};
+    const P* comps[3] = {&a.x, &a.y, &a.z};
     double propagated = 0.0;
-    for (int k = 0; k < 3; ++k) {
-        double norm = comps[k]->error_bound();
-        for (double coefficient : comps[k]->coefficients())
-            norm += std::fabs(coefficient);
-        propagated += norm * err[k];
-    }
-    r.add_error_bound(propagated * (1.0 + 8.0 * k_eps));
+    for (int k = 0; k < 3; ++k)
+        propagated += l1_with_error(*comps[k]) * err[k];
+    add_error(r, propagated * (1.0 + 8.0 * k_eps));
     return r;
 }
 
 // The affine polynomial c0 + s cs + t ct (per coordinate) in num_vars variables, with
 // the rounding of the box constants (c0 = base + u0 e1 + v0 e2, cs = du e1, ct = dv e2)
 // added to each coordinate's error bound.
-PolyVec3 affine(int num_vars, int s_var, int t_var, const Vec3& base, const Vec3& e1,
+PolyVec3<Polynomial> affine(int num_vars, int s_var, int t_var, const Vec3& base, const Vec3& e1,
                 const Vec3& e2, const Box& box) {
     const Vec3 c0 = base + box.u0 * e1 + box.v0 * e2;
     const Vec3 cs = box.du * e1, ct = box.dv * e2;
@@ -64,7 +86,7 @@ PolyVec3 affine(int num_vars, int s_var, int t_var, const Vec3& base, const Vec3
     math::Degrees deg{};
     deg[s_var] = 1;
     deg[t_var] = 1;
-    PolyVec3 out;
+    PolyVec3<Polynomial> out;
     Polynomial* comps[3] = {&out.x, &out.y, &out.z};
     for (int k = 0; k < 3; ++k) {
         Polynomial p(num_vars, deg);
@@ -84,63 +106,37 @@ PolyVec3 affine(int num_vars, int s_var, int t_var, const Vec3& base, const Vec3
 // Fills the receiver-coordinate polynomials for a direction field d1 from points x1
 // (Cramer's rule for x1 + tau d1 = o + u2 eu + v2 ev, §2):
 //   k2 = (d1 x ev) . eu,  u2p = (d1 x ev) . (x1 - o),  v2p = ((x1 - o) x eu) . d1.
+template <typename P>
 struct ReceiverMap {
-    Polynomial u_num, v_num, denom, tau_num;
+    P u_num, v_num, denom, tau_num;
 };
 
-ReceiverMap receiver_map(const PolyVec3& x1, const PolyVec3& d1,
-                         const geometry::Receiver& rc) {
-    const PolyVec3 o = sub(x1, rc.origin);
+template <typename P>
+ReceiverMap<P> receiver_map(const PolyVec3<P>& x1, const PolyVec3<P>& d1,
+                            const geometry::Receiver& rc) {
+    const PolyVec3<P> o = sub(x1, rc.origin);
     // (d1 x ev) . w = d1 . (ev x w); with w = eu (constant) and w = o (polynomial).
-    ReceiverMap m;
+    ReceiverMap<P> m;
     m.denom = mixed(d1, rc.edge_v, rc.edge_u);
     // (d1 x ev) . o = o . (d1 x ev): expand the cross product with the constant ev.
     const Vec3& ev = rc.edge_v;
-    const PolyVec3 d1_x_ev{d1.y * ev.z - d1.z * ev.y, d1.z * ev.x - d1.x * ev.z,
-                           d1.x * ev.y - d1.y * ev.x};
+    const PolyVec3<P> d1_x_ev{d1.y * ev.z - d1.z * ev.y, d1.z * ev.x - d1.x * ev.z,
+                              d1.x * ev.y - d1.y * ev.x};
     m.u_num = dot(o, d1_x_ev);
     const Vec3& eu = rc.edge_u;
-    const PolyVec3 o_x_eu{o.y * eu.z - o.z * eu.y, o.z * eu.x - o.x * eu.z,
-                          o.x * eu.y - o.y * eu.x};
+    const PolyVec3<P> o_x_eu{o.y * eu.z - o.z * eu.y, o.z * eu.x - o.x * eu.z,
+                             o.x * eu.y - o.y * eu.x};
     m.v_num = dot(o_x_eu, d1);
     // tau = (o . (eu x ev)) / k2.
     m.tau_num = mixed(o, rc.edge_u, rc.edge_v);
     return m;
 }
 
-
 // ---- The reflection chain on the stack (math::detail::P2): the same operations, in
 // the same order, with the same error bounds as the generic helpers above. ----
 using math::detail::P2;
 
-struct V3 {
-    P2 x, y, z;
-};
-
-P2 dot2(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-P2 dot2(const V3& a, const Vec3& c) { return a.x * c.x + a.y * c.y + a.z * c.z; }
-V3 scale2(const V3& a, const P2& f) { return {a.x * f, a.y * f, a.z * f}; }
-V3 sub2(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-V3 sub2(const V3& a, const Vec3& c) { return {a.x - c.x, a.y - c.y, a.z - c.z}; }
-
-P2 mixed2(const V3& a, const Vec3& c, const Vec3& e) {
-    const Vec3 ce = glm::cross(c, e);
-    P2 r = dot2(a, ce);
-    const Vec3 ac = glm::abs(c), ae = glm::abs(e);
-    const Vec3 err = 2.0 * k_eps * Vec3(ac.y * ae.z + ac.z * ae.y, ac.z * ae.x + ac.x * ae.z,
-                                        ac.x * ae.y + ac.y * ae.x);
-    const P2* comps[3] = {&a.x, &a.y, &a.z};
-    double propagated = 0.0;
-    for (int k = 0; k < 3; ++k) {
-        double norm = comps[k]->err;
-        const int n = comps[k]->size();
-        for (int i = 0; i < n; ++i)
-            norm += std::fabs(comps[k]->c[i]);
-        propagated += norm * err[k];
-    }
-    math::detail::p2_add_error(r, propagated * (1.0 + 8.0 * k_eps));
-    return r;
-}
+using V3 = PolyVec3<P2>;
 
 V3 affine2(const Vec3& base, const Vec3& e1, const Vec3& e2, const Box& box) {
     const Vec3 c0 = base + box.u0 * e1 + box.v0 * e2;
@@ -161,25 +157,6 @@ V3 affine2(const Vec3& base, const Vec3& e1, const Vec3& e2, const Box& box) {
     return out;
 }
 
-struct ReceiverMap2 {
-    P2 u_num, v_num, denom, tau_num;
-};
-
-void receiver_map2(const V3& x1, const V3& d1, const geometry::Receiver& rc,
-                   ReceiverMap2* m) {
-    const V3 o = sub2(x1, rc.origin);
-    m->denom = mixed2(d1, rc.edge_v, rc.edge_u);
-    const Vec3& ev = rc.edge_v;
-    const V3 d1_x_ev{d1.y * ev.z - d1.z * ev.y, d1.z * ev.x - d1.x * ev.z,
-                     d1.x * ev.y - d1.y * ev.x};
-    m->u_num = dot2(o, d1_x_ev);
-    const Vec3& eu = rc.edge_u;
-    const V3 o_x_eu{o.y * eu.z - o.z * eu.y, o.z * eu.x - o.x * eu.z,
-                    o.x * eu.y - o.y * eu.x};
-    m->v_num = dot2(o_x_eu, d1);
-    m->tau_num = mixed2(o, rc.edge_u, rc.edge_v);
-}
-
 }  // namespace
 
 BoxPolynomials reflection_polynomials(const SpecularTriangle& tri, const Box& box,
@@ -191,21 +168,20 @@ BoxPolynomials reflection_polynomials(const SpecularTriangle& tri, const Box& bo
     out.t_var = 1;
     const V3 x1 = affine2(tri.p0, tri.e1, tri.e2, box);
     const V3 n1 = affine2(tri.n0, tri.dn1, tri.dn2, box);
-    const V3 d0 = sub2(x1, light);
+    const V3 d0 = sub(x1, light);
     // d1 = d0 (n1 . n1) - 2 n1 (n1 . d0): the mirror direction scaled by |n1|^2 (§2).
-    const P2 nn = dot2(n1, n1);
-    const P2 nd = dot2(n1, d0);
-    const V3 d1 = sub2(scale2(d0, nn), scale2(n1, nd * 2.0));
-    ReceiverMap2 map;
-    receiver_map2(x1, d1, receiver, &map);
+    const P2 nn = dot(n1, n1);
+    const P2 nd = dot(n1, d0);
+    const V3 d1 = sub(scale(d0, nn), scale(n1, nd * 2.0));
+    const ReceiverMap<P2> map = receiver_map(x1, d1, receiver);
     // s0 = -(n1 . d0): light on the shading-normal side. s1 = tau_num * k2 ~ sign(tau).
     // s2 = -(g . d0)(g . n1): light on the geometric side the shading normal points to.
     const Vec3 g = glm::cross(tri.e1, tri.e2);
     out.validity[0] = p2_to(-nd);
     out.validity[1] = p2_to(map.tau_num * map.denom);
-    out.validity[2] = p2_to(-(dot2(d0, g) * dot2(n1, g)));
+    out.validity[2] = p2_to(-(dot(d0, g) * dot(n1, g)));
     out.validity_count = 3;
-    out.light_distance2 = p2_to(dot2(d0, d0));
+    out.light_distance2 = p2_to(dot(d0, d0));
     out.u_num = p2_to(map.u_num);
     out.v_num = p2_to(map.v_num);
     out.denom = p2_to(map.denom);
@@ -225,10 +201,10 @@ BoxPolynomials refraction_polynomials(const SpecularTriangle& tri, const Box& bo
     out.t_var = k_t;
     const double sign = side == RefractionSide::entering ? 1.0 : -1.0;
     const double eta = side == RefractionSide::entering ? 1.0 / ior : ior;
-    const PolyVec3 x1 = affine(4, k_s, k_t, tri.p0, tri.e1, tri.e2, box);
+    const PolyVec3<Polynomial> x1 = affine(4, k_s, k_t, tri.p0, tri.e1, tri.e2, box);
     // n' = the shading normal turned toward the light's side.
-    const PolyVec3 n1 = affine(4, k_s, k_t, sign * tri.n0, sign * tri.dn1, sign * tri.dn2, box);
-    const PolyVec3 d0 = sub(x1, light);
+    const PolyVec3<Polynomial> n1 = affine(4, k_s, k_t, sign * tri.n0, sign * tri.dn1, sign * tri.dn2, box);
+    const PolyVec3<Polynomial> d0 = sub(x1, light);
     const Polynomial nn = dot(n1, n1);
     const Polynomial nd = dot(n1, d0);
     const Polynomial dd = dot(d0, d0);
@@ -237,7 +213,7 @@ BoxPolynomials refraction_polynomials(const SpecularTriangle& tri, const Box& bo
     const Polynomial nn_dd = nn * dd;
     const Polynomial beta = nn_dd - (nn_dd - nd * nd) * (eta * eta);
     // The part of d1 without the square root: eta [(n.n) d0 - (n.d0) n].
-    const PolyVec3 tangential = sub(scale(d0, nn * eta), scale(n1, nd * eta));
+    const PolyVec3<Polynomial> tangential = sub(scale(d0, nn * eta), scale(n1, nd * eta));
     const math::Interval beta_range = math::to_bernstein(beta).coefficient_range();
     out.light_distance2 = dd;
     out.validity[0] = -nd;
@@ -257,7 +233,7 @@ BoxPolynomials refraction_polynomials(const SpecularTriangle& tri, const Box& bo
     // Position: d1 = tangential - sqrt(beta) n with sqrt(beta) in envelope A (y).
     const math::SqrtLineEnvelope env_a = math::make_sqrt_line_envelope(beta_range);
     const Polynomial root_a = math::sqrt_line_polynomial(beta, env_a, k_y);
-    ReceiverMap map = receiver_map(x1, sub(tangential, scale(n1, root_a)), receiver);
+    ReceiverMap<Polynomial> map = receiver_map(x1, sub(tangential, scale(n1, root_a)), receiver);
     out.validity[1] = map.tau_num * map.denom;
     out.validity[2] = beta;  // > 0 where the refracted ray exists
     out.u_num = std::move(map.u_num);
@@ -270,7 +246,7 @@ BoxPolynomials refraction_polynomials(const SpecularTriangle& tri, const Box& bo
         return out;
     }
     const Polynomial root_b = math::sqrt_mean_value_polynomial(beta, *env_b, k_x, k_y);
-    ReceiverMap irr = receiver_map(x1, sub(tangential, scale(n1, root_b)), receiver);
+    ReceiverMap<Polynomial> irr = receiver_map(x1, sub(tangential, scale(n1, root_b)), receiver);
     out.irr_u_num = std::move(irr.u_num);
     out.irr_v_num = std::move(irr.v_num);
     out.irr_denom = std::move(irr.denom);
