@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/common/math/random_polynomial.h"
+
 #include <cmath>
 #include <random>
 #include <vector>
@@ -11,20 +13,7 @@
 namespace caustics::math {
 namespace {
 
-// Random polynomial: degrees up to max_deg; coefficients of random sign spanning
-// 10^[-spread, spread]; about 20% exactly zero.
-Polynomial random_polynomial(std::mt19937_64& rng, int nv, int max_deg, double spread) {
-    std::uniform_int_distribution<int> deg(0, max_deg);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    Degrees d{};
-    for (int v = 0; v < nv; ++v) d[v] = deg(rng);
-    Polynomial p(nv, d);
-    for (double& c : p.coefficients())
-        c = u(rng) < 0.2
-                ? 0.0
-                : (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, spread * (2 * u(rng) - 1));
-    return p;
-}
+using testing::random_polynomial;
 
 int max_degree_for(int nv) { return nv == 1 ? 10 : nv == 2 ? 8 : nv == 3 ? 5 : 3; }
 

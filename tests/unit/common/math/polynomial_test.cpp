@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/unit/common/math/random_polynomial.h"
+
 #include <cmath>
 #include <random>
 #include <vector>
@@ -11,19 +13,7 @@
 namespace caustics::math {
 namespace {
 
-// Random polynomial: 1-4 variables, degrees up to max_deg, coefficients of random sign
-// spanning 10^[-3, 3]; about 20% of the coefficients are exactly zero.
-Polynomial random_polynomial(std::mt19937_64& rng, int nv, int max_deg) {
-    std::uniform_int_distribution<int> deg(0, max_deg);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    Degrees d{};
-    for (int v = 0; v < nv; ++v) d[v] = deg(rng);
-    Polynomial p(nv, d);
-    for (double& c : p.coefficients())
-        c = u(rng) < 0.2 ? 0.0
-                         : (u(rng) < 0.5 ? -1 : 1) * std::pow(10.0, 6.0 * u(rng) - 3.0);
-    return p;
-}
+using testing::random_polynomial;
 
 std::vector<long double> random_point(std::mt19937_64& rng, int nv) {
     std::uniform_real_distribution<long double> u(0.0L, 1.0L);
