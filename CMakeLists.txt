@@ -51,6 +51,8 @@ if(CAUSTICS_SANITIZE)
 endif()
 
 add_subdirectory(common)
+add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(client)
 
 if(CAUSTICS_ENABLE_TESTS)

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 # Render boundary tests: Embree queries against a double-precision brute force, shadow
 # rays, and the pinhole camera.
-caustics_add_unit_test(unit_render_tests embree_scene_test.cpp camera_test.cpp)
+caustics_add_unit_test(unit_render_tests embree_scene_test.cpp camera_test.cpp
+  bsdf_test.cpp)
 target_link_libraries(unit_render_tests PRIVATE caustics_render)

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: Apache-2.0
+// The camera-side integrator (ALGORITHM-render §2, DESIGN.md §6): camera paths through
+// specular surfaces to the first diffuse hit, direct light from point lights with shadow
+// rays, and there the caustic estimator over the precomputed tables (§4):
+//   E_caustic(x) = sum_{lights, chains} sum_{T selected} sum_{paths j in T} F_j I E_j / P_T
+// with P_T = min(gamma B_T, 1) drawn by table::CellSampler (P = 1 in enumerate mode),
+// E_j = solve::SpecularPath::irradiance (unit intensity, no Fresnel), F_j the conductor
+// Fresnel (complex IOR, per channel) or dielectric transmittance 1 - F (path_irradiance
+// is a flux ratio, so no eta^2 factor), and both segments' visibility.
+//
+// Conventions shared with the light tracer (so that all modes estimate the same image):
+//  - Caustics are estimated on receivers only (the quads with tables); other diffuse
+//    surfaces get direct light only.
+//  - A diffuse surface scatters f = albedo / pi between directions on its front side (the
+//    side its normal points to), or on the same side when two-sided; else 0.
+//  - Only the chains the tables cover carry caustic light (the scene's effects).
+//  - Specular vertices on camera paths: conductors reflect with Fresnel per channel;
+//    dielectrics reflect or refract, chosen with probability F; radiance through a
+//    refraction is scaled by (1 - F) / eta^2 (pbrt's radiance convention, eta =
+//    n_transmitted / n_incident along the light's direction of travel).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "client/render/bsdf.h"
+#include "client/render/camera.h"
+#include "client/render/embree_scene.h"
+#include "client/render/sample_rng.h"
+#include "common/scene/scene.h"
+#include "common/solve/specular_solve.h"
+#include "common/table/cell_sampler.h"
+#include "common/table/table.h"
+#include "common/util/result.h"
+
+namespace caustics::render {
+
+enum class RenderMode { bounded, enumerate, lighttrace };
+
+struct IntegratorOptions {
+    // bounded: P_T from the cell sampler; enumerate: every listed tuple with P = 1;
+    // lighttrace: no caustic estimator on camera paths (the light tracer adds caustics).
+    RenderMode mode = RenderMode::bounded;
+    table::GammaChoice gamma;      // bounded mode only
+    int max_specular_depth = 10;   // specular bounces along a camera path
+    solve::SolveOptions solve;     // per-tuple exact path solve
+};
+
+// Counters of one or many estimates (summed by the caller).
+struct IntegratorStats {
+    std::uint64_t lookups = 0;        // caustic estimator calls (cell lookups)
+    std::uint64_t tuples_solved = 0;  // selected tuples passed to the solver
+    std::uint64_t paths_found = 0;    // admissible paths returned by the solver
+    std::uint64_t paths_visible = 0;  // of those, with both segments unoccluded
+    std::uint64_t work_exceeded = 0;  // solver calls that hit SolveOptions::max_boxes
+};
+
+// What one camera ray brings back.
+struct RadianceSample {
+    Spectrum total{0.0};    // all light: direct + caustics (also those seen via mirrors)
+    Spectrum caustic{0.0};  // the caustic part at a directly visible receiver point
+                            // (no specular vertex on the camera side): the AOV that
+                            // every mode, the light tracer included, can estimate
+};
+
+class Integrator {
+public:
+    // Checks that every table refers to a light, receiver and chain of `scene` and to
+    // specular objects of the right kind; invalid_argument naming the table otherwise.
+    // The scene, the Embree scene and the tables must outlive the integrator.
+    static Result<Integrator> create(const scene::Scene& scene, const EmbreeScene& embree,
+                                     std::span<const table::Table> tables,
+                                     const IntegratorOptions& options);
+
+    // Returns the radiance along `ray` (from the camera). Thread-safe (const).
+    RadianceSample radiance(const Ray& ray, SampleRng& rng, IntegratorStats* stats) const;
+
+    // Returns the caustic irradiance (W/m^2 per channel; Fresnel, visibility and light
+    // intensity included, direct light excluded) at point x of receiver `receiver`
+    // arriving on its front side (either side when two-sided), summed over lights and
+    // chains. x outside the quad gives 0. Thread-safe (const).
+    Spectrum caustic_irradiance(std::size_t receiver, const Vec3& x, SampleRng& rng,
+                                IntegratorStats* stats) const;
+
+    // Implementation state (per-table cell samplers etc.) lives behind this pointer.
+    struct State;
+    Integrator(Integrator&&) noexcept;
+    Integrator& operator=(Integrator&&) noexcept;
+    ~Integrator();
+
+private:
+    explicit Integrator(std::unique_ptr<State> state);
+    std::unique_ptr<State> m_state;
+};
+
+}  // namespace caustics::render
