@@ -37,6 +37,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libfmt-dev nlohmann-json3-dev libtinyobjloader-dev
   libxxhash-dev libexpected-dev zlib1g-dev
+  python3-numpy python3-matplotlib   # tests/bench/accuracy_time.py (issue 6 harness)
 )
 
 if [ "$install" = 1 ]; then

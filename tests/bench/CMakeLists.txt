@@ -7,3 +7,7 @@ add_test(NAME bounds_bench_smoke
   COMMAND caustics-bounds-bench ${PROJECT_SOURCE_DIR}/tests/bench/scenes/plane1k_coarse.json
           --samples 2000 --threads 1,2)
 set_tests_properties(bounds_bench_smoke PROPERTIES LABELS "bench;smoke")
+
+# Error of a render against a reference (relMSE), used by accuracy_time.py.
+add_executable(caustics-imgdiff imgdiff.cpp)
+target_link_libraries(caustics-imgdiff PRIVATE caustics_image caustics_warnings)

@@ -27,7 +27,9 @@ reports precompute cost and bound tightness against forward-traced paths.
   --threads N     worker threads (default: all cores); repeatable: --threads 1,2
   --samples N     forward-traced paths for bound/true (default 100000)
   --modes LIST    sum, max or sum,max (default sum,max)
-  --csv FILE      append one CSV row per run
+  --csv FILE      append one CSV row per run (no header): scene,mode,threads,
+                  seconds,ms_per_triangle,nodes_per_triangle,us_per_node,entries,
+                  median,p99,samples,unbounded,missing,triangles
 )";
 
 struct Run {
@@ -191,10 +193,11 @@ int main(int argc, char** argv) {
                     1e6 * r.report.triangle_seconds / nodes, r.entries, r.median, r.p99,
                     r.unbounded, r.violations);
         if (csv)
-            std::fprintf(csv, "%s,%s,%d,%.4f,%.4f,%.2f,%.3f,%zu,%.5f,%.5f,%zu,%zu,%zu\n",
+            std::fprintf(csv, "%s,%s,%d,%.4f,%.4f,%.2f,%.3f,%zu,%.5f,%.5f,%zu,%zu,%zu,%zu\n",
                          scene_path.c_str(), r.mode.c_str(), r.threads, r.report.seconds,
                          cpu_ms, nodes / tris, 1e6 * r.report.triangle_seconds / nodes,
-                         r.entries, r.median, r.p99, r.samples, r.unbounded, r.violations);
+                         r.entries, r.median, r.p99, r.samples, r.unbounded, r.violations,
+                         r.report.triangles);
     }
     if (csv)
         std::fclose(csv);
