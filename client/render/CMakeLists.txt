@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
-# caustics_render: the ray-tracing boundary (embree_scene, the only Embree user) and the
-# pinhole camera.
-add_library(caustics_render STATIC embree_scene.cpp camera.cpp bsdf.cpp)
+# caustics_render: the ray-tracing boundary (embree_scene, the only Embree user), the
+# pinhole camera, specular BSDFs, the camera-side integrator and the caustic estimator.
+add_library(caustics_render STATIC embree_scene.cpp camera.cpp bsdf.cpp
+  integrator.cpp caustic_estimator.cpp)
 target_link_libraries(caustics_render
   PUBLIC caustics_common
   PRIVATE embree caustics_warnings)

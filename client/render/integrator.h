@@ -55,6 +55,8 @@ struct IntegratorStats {
     std::uint64_t paths_found = 0;    // admissible paths returned by the solver
     std::uint64_t paths_visible = 0;  // of those, with both segments unoccluded
     std::uint64_t work_exceeded = 0;  // solver calls that hit SolveOptions::max_boxes
+    std::uint64_t nonfinite = 0;      // visible paths with E = +inf (exactly on a fold),
+                                      // dropped: a zero-measure set of receiver points
 };
 
 // What one camera ray brings back.

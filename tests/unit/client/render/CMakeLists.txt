@@ -4,3 +4,8 @@
 caustics_add_unit_test(unit_render_tests embree_scene_test.cpp camera_test.cpp
   bsdf_test.cpp)
 target_link_libraries(unit_render_tests PRIVATE caustics_render)
+
+# Integrator and caustic estimator: closed forms on a flat mirror, unbiasedness of the
+# bounded estimator against enumerate (R and T), camera paths, determinism.
+caustics_add_unit_test(unit_integrator_tests integrator_test.cpp)
+target_link_libraries(unit_integrator_tests PRIVATE caustics_render caustics_test_support)

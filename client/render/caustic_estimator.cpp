@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "client/render/caustic_estimator.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace caustics::render {
+
+bounds::SpecularTriangle specular_triangle_of(const geometry::Mesh& mesh, std::size_t t) {
+    const geometry::Triangle tri = mesh.triangle(t);
+    const Vec3 n0 = mesh.normal(t, 0);
+    return bounds::SpecularTriangle{tri.p0, tri.e1, tri.e2, n0, mesh.normal(t, 1) - n0,
+                                    mesh.normal(t, 2) - n0};
+}
+
+CausticEstimator::CausticEstimator(const scene::Scene& scene, const EmbreeScene& embree,
+                                   std::span<const table::Table> tables,
+                                   const IntegratorOptions& options)
+    : m_scene(&scene),
+      m_embree(&embree),
+      m_options(options),
+      m_by_receiver(scene.receivers.size()),
+      m_built(std::make_unique<std::atomic<std::size_t>>(0)) {
+    m_tables.reserve(tables.size());
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+        const table::Table& t = tables[k];
+        const scene::PointLight& light = scene.lights[t.header().light];
+        Prepared p;
+        p.table = &t;
+        p.light = light.position;
+        p.intensity = light.intensity;
+        p.event = t.chain() == scene::Chain::R ? solve::Event::reflection
+                                               : solve::Event::refraction;
+        const std::size_t cells = static_cast<std::size_t>(t.res()) * t.res();
+        p.samplers = std::make_unique<std::atomic<const table::CellSampler*>[]>(cells);
+        for (std::size_t c = 0; c < cells; ++c)
+            p.samplers[c].store(nullptr, std::memory_order_relaxed);
+        m_tables.push_back(std::move(p));
+        m_by_receiver[t.header().receiver].push_back(k);
+    }
+}
+
+CausticEstimator::~CausticEstimator() {
+    for (Prepared& p : m_tables) {
+        if (!p.samplers)
+            continue;
+        const std::size_t cells = static_cast<std::size_t>(p.table->res()) * p.table->res();
+        for (std::size_t c = 0; c < cells; ++c)
+            delete p.samplers[c].load(std::memory_order_acquire);
+    }
+}
+
+std::size_t CausticEstimator::samplers_built() const {
+    return m_built->load(std::memory_order_relaxed);
+}
+
+const table::CellSampler& CausticEstimator::sampler(const Prepared& p, std::uint32_t i,
+                                                    std::uint32_t j) const {
+    std::atomic<const table::CellSampler*>& slot =
+        p.samplers[static_cast<std::size_t>(j) * p.table->res() + i];
+    if (const table::CellSampler* s = slot.load(std::memory_order_acquire))
+        return *s;
+    // First use: build, publish with a CAS; a thread that loses the race frees its copy.
+    auto fresh = std::make_unique<table::CellSampler>(p.table->cell(i, j), m_options.gamma);
+    const table::CellSampler* expected = nullptr;
+    if (slot.compare_exchange_strong(expected, fresh.get(), std::memory_order_acq_rel,
+                                     std::memory_order_acquire)) {
+        m_built->fetch_add(1, std::memory_order_relaxed);
+        return *fresh.release();
+    }
+    return *expected;
+}
+
+namespace {
+
+// True when light leaving x1 towards x arrives on `side` of the receiver (normal n):
+// it arrives on the front iff x1 lies strictly on the front, (x1 - x) . n > 0.
+bool arrives_on(ReceiverSide side, const Vec3& x1, const Vec3& x, const Vec3& n) {
+    const double s = glm::dot(x1 - x, n);
+    switch (side) {
+    case ReceiverSide::front: return s > 0.0;
+    case ReceiverSide::back: return s < 0.0;
+    case ReceiverSide::both: return s != 0.0;
+    }
+    return false;
+}
+
+bool is_finite(double v) { return std::isfinite(v); }
+
+}  // namespace
+
+Spectrum CausticEstimator::tuple_contribution(std::size_t table_index, std::uint32_t tuple,
+                                              const Vec3& x, ReceiverSide side,
+                                              IntegratorStats* stats) const {
+    const Prepared& p = m_tables[table_index];
+    const table::TableHeader& h = p.table->header();
+    const table::TupleRef ref = h.tuples.decode(tuple);
+    const geometry::Mesh& mesh = m_scene->mesh_of(ref.object);
+    if (mesh.is_degenerate(ref.triangle))
+        return Spectrum(0.0);
+    const scene::Material& mat = m_scene->material_of(ref.object);
+    const Vec3 n_r = m_scene->receivers[h.receiver].quad.normal();
+    solve::SolveOptions opt = m_options.solve;
+    opt.receiver_normal = n_r;  // E_j per unit area of the receiver plane (§6.3)
+    const solve::SolveResult solved = solve::solve_paths_with_stats(
+        specular_triangle_of(mesh, ref.triangle), p.light, x, p.event, mat.ior, opt);
+    if (stats) {
+        ++stats->tuples_solved;
+        stats->paths_found += solved.paths.size();
+        stats->work_exceeded += solved.stats.work_exceeded ? 1 : 0;
+    }
+    Spectrum sum(0.0);
+    for (const solve::SpecularPath& path : solved.paths) {
+        if (!arrives_on(side, path.x1, x, n_r))
+            continue;  // one-sided receiver: light from behind is not received
+        if (m_embree->occluded(p.light, path.x1, k_shadow_epsilon) ||
+            m_embree->occluded(path.x1, x, k_shadow_epsilon))
+            continue;
+        if (stats)
+            ++stats->paths_visible;
+        if (!is_finite(path.irradiance)) {
+            // +inf only exactly on a fold (dA2 = 0), a zero-measure set of receiver
+            // points: dropping it leaves every area integral (pixel, cell) unchanged.
+            if (stats)
+                ++stats->nonfinite;
+            continue;
+        }
+        Spectrum f;
+        if (p.event == solve::Event::reflection) {
+            // Conductor Fresnel at x1 vs the shading normal, per channel (complex IOR).
+            const double c = std::fabs(glm::dot(path.outgoing, path.shading_normal));
+            f = fresnel_conductor(c, mat.eta, mat.k);
+        } else {
+            // Dielectric transmittance 1 - F on the incident side; path.eta is n_i / n_t
+            // (1/ior entering, ior exiting) and fresnel_dielectric takes n_t / n_i.
+            // No eta^2 factor: E_j is a flux ratio (integrator.h).
+            const double c = std::fabs(glm::dot(path.incident, path.shading_normal));
+            f = Spectrum(1.0 - fresnel_dielectric(c, 1.0 / path.eta));
+        }
+        sum += f * p.intensity * path.irradiance;
+    }
+    return sum;
+}
+
+Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
+                                      ReceiverSide side, SampleRng& rng,
+                                      IntegratorStats* stats) const {
+    if (receiver >= m_by_receiver.size() || m_by_receiver[receiver].empty())
+        return Spectrum(0.0);
+    const geometry::Receiver& quad = m_scene->receivers[receiver].quad;
+    const Vec2 uv = quad.uv_of(x);
+    if (!(uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0))
+        return Spectrum(0.0);
+    // Scratch buffers reused per thread (no allocation per lookup in steady state).
+    thread_local std::vector<double> uniforms;
+    thread_local std::vector<table::Selected> selected;
+    Spectrum sum(0.0);
+    for (const std::size_t k : m_by_receiver[receiver]) {
+        const Prepared& p = m_tables[k];
+        const int res = static_cast<int>(p.table->res());
+        const geometry::CellIndex c = geometry::cell_of(uv, res);
+        const auto ci = static_cast<std::uint32_t>(c.i), cj = static_cast<std::uint32_t>(c.j);
+        if (stats)
+            ++stats->lookups;
+        if (m_options.mode != RenderMode::bounded) {
+            // Enumerate: every listed tuple with P = 1; B = 0 entries carry no light
+            // (the bound is conservative), as in bounded mode where their P is 0.
+            const table::CellView cell = p.table->cell(ci, cj);
+            for (std::size_t e = 0; e < cell.size(); ++e)
+                if (cell.bounds()[e] > 0.0f)
+                    sum += tuple_contribution(k, cell.tuples()[e], x, side, stats);
+            continue;
+        }
+        const table::CellSampler& s = sampler(p, ci, cj);
+        if (s.bin_count() == 0)
+            continue;
+        uniforms.resize(s.bin_count());
+        for (double& u : uniforms)
+            u = rng.uniform();
+        selected.clear();
+        s.draw(uniforms.data(), &selected);
+        // Horvitz-Thompson: each selected tuple's contribution divided by its P_T (§4.3).
+        for (const table::Selected& sel : selected)
+            sum += tuple_contribution(k, sel.tuple, x, side, stats) / sel.probability;
+    }
+    return sum;
+}
+
+}  // namespace caustics::render

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: Apache-2.0
+// CausticEstimator: the table-driven caustic irradiance estimate at a receiver point
+// (ALGORITHM-render §4, §5, §6), the part of the Integrator that reads the tables:
+//   E(x) = sum_{tables of the receiver} sum_{T selected} sum_{paths j in T} F_j I E_j / P_T
+// Cell lookup as the bounder splats: (u, v) = Receiver::uv_of(x), cell_of(uv, res).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "client/render/integrator.h"
+
+namespace caustics::render {
+
+// Which side of a receiver the caustic light must arrive on: the normal's side, the
+// other one, or both (the sum; two-sided receivers queried without a viewer).
+enum class ReceiverSide { front, back, both };
+
+class CausticEstimator {
+public:
+    // Prepares the tables (already checked by Integrator::create: valid light, receiver,
+    // one-bounce chain, tuple objects of the chain's material). Cell samplers are built
+    // lazily on first use of a cell (thread-safe). References must outlive the object.
+    CausticEstimator(const scene::Scene& scene, const EmbreeScene& embree,
+                     std::span<const table::Table> tables, const IntegratorOptions& options);
+    CausticEstimator(CausticEstimator&&) noexcept = default;
+    ~CausticEstimator();
+
+    // Returns the caustic irradiance (W/m^2 per channel) at x on receiver `receiver`
+    // arriving on `side`, summed over its tables; 0 for x outside the quad or a receiver
+    // without tables. Thread-safe. Draws one uniform per bin from rng (bounded mode).
+    Spectrum irradiance(std::size_t receiver, const Vec3& x, ReceiverSide side,
+                        SampleRng& rng, IntegratorStats* stats) const;
+
+    // Returns the contribution sum_j F_j I E_j of one tuple (P = 1) at x: every admissible
+    // path of table `table_index`'s triangle `tuple`, with visibility and side rule.
+    Spectrum tuple_contribution(std::size_t table_index, std::uint32_t tuple, const Vec3& x,
+                                ReceiverSide side, IntegratorStats* stats) const;
+
+    // Returns the number of cell samplers built so far (for statistics and tests).
+    std::size_t samplers_built() const;
+
+private:
+    struct Prepared {
+        const table::Table* table = nullptr;
+        Vec3 light{0.0};
+        Spectrum intensity{0.0};
+        solve::Event event = solve::Event::reflection;
+        // One slot per cell (c = j * res + i), null until first use; owned here.
+        std::unique_ptr<std::atomic<const table::CellSampler*>[]> samplers;
+    };
+
+    const table::CellSampler& sampler(const Prepared& p, std::uint32_t i,
+                                      std::uint32_t j) const;
+
+    const scene::Scene* m_scene;
+    const EmbreeScene* m_embree;
+    IntegratorOptions m_options;
+    std::vector<Prepared> m_tables;
+    std::vector<std::vector<std::size_t>> m_by_receiver;  // table indices per receiver
+    std::unique_ptr<std::atomic<std::size_t>> m_built;
+};
+
+// Relative epsilon of shadow segments (EmbreeScene::occluded): both ends exclude
+// max(1e-6 * max(1, |coordinate|), 64 float ulps).
+inline constexpr double k_shadow_epsilon = 1e-6;
+
+// Returns triangle t of `mesh` in the bounder's edge form (world space, corner normals
+// as stored: unit), exactly as common/bounds/table_compute.cpp builds it.
+bounds::SpecularTriangle specular_triangle_of(const geometry::Mesh& mesh, std::size_t t);
+
+}  // namespace caustics::render

@@ -1,0 +1,216 @@
+// SPDX-License-Identifier: Apache-2.0
+// Camera paths (ALGORITHM-render §2, conventions in integrator.h): specular vertices until
+// the first diffuse hit, there direct light by a shadow ray per point light and, on a
+// receiver, the table-driven caustic estimate (caustic_estimator.h).
+#include "client/render/integrator.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "client/render/caustic_estimator.h"
+
+namespace caustics::render {
+
+struct Integrator::State {
+    const scene::Scene* scene = nullptr;
+    const EmbreeScene* embree = nullptr;
+    IntegratorOptions options;
+    CausticEstimator estimator;
+};
+
+namespace {
+
+std::string describe(std::size_t k, const table::TableHeader& h) {
+    return "table " + std::to_string(k) + " (" + std::string(scene::chain_name(h.chain)) +
+           ", light " + std::to_string(h.light) + ", receiver " + std::to_string(h.receiver) +
+           ")";
+}
+
+Result<void> check_table(const scene::Scene& scene, std::size_t k, const table::Table& t) {
+    const table::TableHeader& h = t.header();
+    const std::string name = describe(k, h);
+    auto bad = [&](const std::string& why) {
+        return fail(ErrorCode::invalid_argument, name + ": " + why);
+    };
+    if (h.light >= scene.lights.size())
+        return bad("the scene has " + std::to_string(scene.lights.size()) + " light(s)");
+    if (h.receiver >= scene.receivers.size())
+        return bad("the scene has " + std::to_string(scene.receivers.size()) +
+                   " receiver(s)");
+    if (h.chain != scene::Chain::R && h.chain != scene::Chain::T)
+        return bad("two-bounce chains are not supported by the integrator");
+    if (!scene.effects.contains(h.chain))
+        return bad("the chain is not among the scene's effects");
+    const auto want = h.chain == scene::Chain::R ? scene::MaterialType::conductor
+                                                 : scene::MaterialType::dielectric;
+    for (const table::TupleObject& o : h.tuples.objects()) {
+        const std::string obj = "tuple object " + std::to_string(o.object);
+        if (o.object >= scene.objects.size())
+            return bad(obj + " is not an object of the scene");
+        if (scene.material_of(o.object).type != want)
+            return bad(obj + " is not a " +
+                       (h.chain == scene::Chain::R ? "conductor" : "dielectric"));
+        if (scene.mesh_of(o.object).triangle_count() != o.triangle_count)
+            return bad(obj + " has " +
+                       std::to_string(scene.mesh_of(o.object).triangle_count()) +
+                       " triangles, the table " + std::to_string(o.triangle_count));
+    }
+    return {};
+}
+
+}  // namespace
+
+Result<Integrator> Integrator::create(const scene::Scene& scene, const EmbreeScene& embree,
+                                      std::span<const table::Table> tables,
+                                      const IntegratorOptions& options) {
+    if (options.mode == RenderMode::bounded)
+        CAUSTICS_TRY(table::validate(options.gamma));
+    if (options.max_specular_depth < 0)
+        return fail(ErrorCode::invalid_argument, "max_specular_depth must be >= 0");
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+        CAUSTICS_TRY(check_table(scene, k, tables[k]));
+        // Two tables of one (light, receiver, chain) would count its caustic twice.
+        for (std::size_t q = 0; q < k; ++q) {
+            const auto& a = tables[q].header();
+            const auto& b = tables[k].header();
+            if (a.light == b.light && a.receiver == b.receiver && a.chain == b.chain)
+                return fail(ErrorCode::invalid_argument,
+                            describe(k, b) + ": duplicates table " + std::to_string(q));
+        }
+    }
+    auto state = std::unique_ptr<State>(
+        new State{&scene, &embree, options, CausticEstimator(scene, embree, tables, options)});
+    return Integrator(std::move(state));
+}
+
+Integrator::Integrator(std::unique_ptr<State> state) : m_state(std::move(state)) {}
+Integrator::Integrator(Integrator&&) noexcept = default;
+Integrator& Integrator::operator=(Integrator&&) noexcept = default;
+Integrator::~Integrator() = default;
+
+Spectrum Integrator::caustic_irradiance(std::size_t receiver, const Vec3& x, SampleRng& rng,
+                                        IntegratorStats* stats) const {
+    const State& s = *m_state;
+    if (receiver >= s.scene->receivers.size())
+        return Spectrum(0.0);
+    const ReceiverSide side =
+        s.scene->receivers[receiver].two_sided ? ReceiverSide::both : ReceiverSide::front;
+    return s.estimator.irradiance(receiver, x, side, rng, stats);
+}
+
+namespace {
+
+// Where a specular vertex sends the camera path next, and with what weight.
+struct Scatter {
+    bool alive = false;
+    Vec3 direction{0.0};
+    Spectrum weight{0.0};
+};
+
+// Camera-side specular scattering of wo = -ray direction at `hit` (integrator.h).
+// Conductors are one-sided like the solver's R paths: wo on the shading-normal side and
+// the reflected direction on the geometric side the shading normal is on. Dielectrics
+// reflect with probability F (weight F / F = 1) or refract (weight (1 - F) / (1 - F) /
+// eta^2 = 1 / eta^2, eta = n_far / n_camera-side: radiance scales by (n_i / n_t)^2
+// along the light's direction of travel, pbrt-v4 DielectricBxDF, TransportMode::Radiance).
+Scatter scatter_specular(const scene::Material& m, const Hit& hit, const Vec3& wo,
+                         SampleRng& rng) {
+    Scatter out;
+    const Vec3& n = hit.shading_normal;
+    const Vec3& g = hit.geometric_normal;
+    const double cos_o = glm::dot(wo, n);
+    if (m.type == scene::MaterialType::conductor) {
+        if (!(cos_o > 0.0))
+            return out;
+        const Vec3 wi = reflect(wo, n);
+        if (!(glm::dot(wi, g) * glm::dot(n, g) > 0.0))
+            return out;
+        return Scatter{true, wi, fresnel_conductor(cos_o, m.eta, m.k)};
+    }
+    if (cos_o == 0.0)
+        return out;
+    const bool outside = cos_o > 0.0;
+    const Vec3 nn = outside ? n : -n;
+    const double eta = outside ? m.ior : 1.0 / m.ior;  // n_far / n_near
+    const double f = fresnel_dielectric(std::fabs(cos_o), eta);
+    const double side_o = glm::dot(wo, g);
+    const auto t = f < 1.0 && rng.uniform() >= f ? refract(wo, nn, eta) : std::nullopt;
+    if (t) {
+        if (!(glm::dot(*t, g) * side_o < 0.0))
+            return out;  // refraction must cross the geometric surface
+        return Scatter{true, glm::normalize(*t), Spectrum(1.0 / (eta * eta))};
+    }
+    const Vec3 wi = reflect(wo, nn);
+    if (!(glm::dot(wi, g) * side_o > 0.0))
+        return out;
+    return Scatter{true, wi, Spectrum(1.0)};
+}
+
+}  // namespace
+
+RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
+                                    IntegratorStats* stats) const {
+    const State& s = *m_state;
+    const scene::Scene& sc = *s.scene;
+    RadianceSample out;
+    Spectrum beta(1.0);
+    Vec3 origin = ray.origin, dir = ray.direction;
+    double t_min = 0.0;
+    for (int depth = 0;; ++depth) {
+        const auto hit = s.embree->intersect(origin, dir, t_min, std::numeric_limits<double>::infinity());
+        if (!hit)
+            return out;
+        const scene::Object& obj = sc.objects[hit->object];
+        const scene::Material& mat = sc.materials[obj.material];
+        const Vec3 wo = -glm::normalize(dir);
+        if (mat.is_specular()) {
+            if (depth >= s.options.max_specular_depth)
+                return out;
+            const Scatter sc_out = scatter_specular(mat, *hit, wo, rng);
+            if (!sc_out.alive)
+                return out;
+            beta *= sc_out.weight;
+            origin = hit->point;
+            dir = sc_out.direction;
+            t_min = EmbreeScene::min_offset(origin);
+            continue;
+        }
+        // Diffuse: f = albedo / pi on the front side (both sides, same side, when
+        // two-sided); the receiver's normal is its quad's, else the shading normal.
+        const Vec3 n = obj.receiver_index >= 0
+                           ? sc.receivers[static_cast<std::size_t>(obj.receiver_index)]
+                                 .quad.normal()
+                           : hit->shading_normal;
+        const double cos_o = glm::dot(wo, n);
+        if (cos_o == 0.0 || (!obj.two_sided && cos_o < 0.0))
+            return out;
+        const double side = cos_o > 0.0 ? 1.0 : -1.0;
+        const Spectrum f = mat.albedo * std::numbers::inv_pi;
+        const Vec3& x = hit->point;
+        for (const scene::PointLight& light : sc.lights) {
+            // Direct light: f I |cos theta_l| / d^2 V (point light, no MIS: delta).
+            const Vec3 d = light.position - x;
+            const double d2 = glm::dot(d, d);
+            const double cos_l = glm::dot(d, n) / std::sqrt(d2);
+            if (!(cos_l * side > 0.0) || s.embree->occluded(x, light.position, k_shadow_epsilon))
+                continue;
+            out.total += beta * f * light.intensity * (std::fabs(cos_l) / d2);
+        }
+        if (obj.receiver_index >= 0 && s.options.mode != RenderMode::lighttrace) {
+            const ReceiverSide rs = side > 0.0 ? ReceiverSide::front : ReceiverSide::back;
+            const Spectrum e = s.estimator.irradiance(
+                static_cast<std::size_t>(obj.receiver_index), x, rs, rng, stats);
+            const Spectrum c = beta * f * e;
+            out.total += c;
+            if (depth == 0)
+                out.caustic += c;  // no specular vertex on the camera side
+        }
+        return out;
+    }
+}
+
+}  // namespace caustics::render
