@@ -16,8 +16,10 @@
 //  - Only the chains the tables cover carry caustic light (the scene's effects).
 //  - Specular vertices on camera paths: conductors reflect with Fresnel per channel;
 //    dielectrics reflect or refract, chosen with probability F; radiance through a
-//    refraction is scaled by (1 - F) / eta^2 (pbrt's radiance convention, eta =
-//    n_transmitted / n_incident along the light's direction of travel).
+//    refraction is scaled by (1 - F) / eta^2 with eta = n_transmitted / n_incident
+//    along the camera ray (pbrt-v4's etap; radiance / n^2 is invariant, so a camera in
+//    air looking into glass sees (1 - F) / 1.5^2 of the radiance inside). Light
+//    transport (caustic tables, light tracer) carries flux: (1 - F), no eta^2.
 #pragma once
 
 #include <cstdint>

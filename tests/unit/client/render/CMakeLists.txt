@@ -7,5 +7,6 @@ target_link_libraries(unit_render_tests PRIVATE caustics_render)
 
 # Integrator and caustic estimator: closed forms on a flat mirror, unbiasedness of the
 # bounded estimator against enumerate (R and T), camera paths, determinism.
-caustics_add_unit_test(unit_integrator_tests integrator_test.cpp)
+caustics_add_unit_test(unit_integrator_tests integrator_test.cpp radiance_test.cpp
+  caustic_estimator_test.cpp flat_refraction_test.cpp)
 target_link_libraries(unit_integrator_tests PRIVATE caustics_render caustics_test_support)

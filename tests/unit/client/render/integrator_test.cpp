@@ -147,6 +147,67 @@ TEST(IntegratorFlatMirror, CausticMatchesMirroredLightClosedForm) {
     EXPECT_EQ(en->caustic_irradiance(0, Vec3(2.5, 2.0, 0.0), rng, nullptr), Spectrum(0.0));
 }
 
+// radiance() on the same scene: a camera ray to a ceiling point x gets albedo / pi (direct
+// + E(x)) with the caustic part in the AOV; one via the mirror to q gets F(cos) albedo /
+// pi (direct(q) + E(q)) and no AOV (a specular vertex precedes the receiver).
+TEST(IntegratorFlatMirror, RadianceAddsCausticsSeenDirectlyAndViaTheMirror) {
+    testing::TempDir dir;
+    auto ts = build_scene(k_mirror_scene, dir.path());
+    ASSERT_TRUE(ts);
+    IntegratorOptions opt;
+    opt.mode = RenderMode::enumerate;
+    auto in = Integrator::create(ts->scene, *ts->embree, ts->tables, opt);
+    ASSERT_TRUE(in);
+    const Vec3 albedo(0.5, 0.6, 0.7), down(0, -1, 0);
+    // Direct light at ceiling point x (shadow ray crosses y = 1.5 halfway).
+    auto direct = [&](const Vec3& x) {
+        if (in_occluder(0.5 * (x + k_light)))
+            return Spectrum(0.0);
+        const Vec3 d = k_light - x;
+        const double d2 = glm::dot(d, d);
+        return albedo / M_PI * k_intensity * (std::fabs(glm::dot(d, down)) / std::sqrt(d2) / d2);
+    };
+    std::mt19937_64 gen(31);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    int with_caustic = 0, via_mirror = 0;
+    for (int k = 0; k < 300; ++k) {
+        // A direction upward, tilted at most 45 degrees.
+        const Vec3 w = glm::normalize(Vec3(u(gen), 1.0, u(gen)));
+        SampleRng rng(1, static_cast<std::uint64_t>(k), 0);
+        if (k % 2 == 0) {
+            const Vec3 x(1.8 * u(gen), 2.0, 1.8 * u(gen));
+            const Vec3 c = x - w * (0.9 / w.y);  // camera at y = 1.1, below the occluder
+            const Expected e = mirror_closed_form(x);
+            const Vec3 through = c + w * (0.4 / w.y);  // where the camera ray meets y = 1.5
+            if (e.margin < 1e-6 || occluder_margin(0.5 * (x + k_light)) < 1e-6 ||
+                in_occluder(through) || occluder_margin(through) < 1e-6)
+                continue;
+            const RadianceSample got = in->radiance(Ray{c, w}, rng, nullptr);
+            expect_near_spectrum(got.caustic, albedo / M_PI * e.e, 1e-9, "AOV", k);
+            expect_near_spectrum(got.total, direct(x) + albedo / M_PI * e.e, 1e-9, "total", k);
+            with_caustic += e.e.x > 0.0;
+        } else {
+            const Vec3 m(0.45 * u(gen), 0.0, 0.45 * u(gen));
+            const Vec3 c = m + w * (1.2 / w.y);
+            const Vec3 r(-w.x, w.y, -w.z);  // the camera ray -w mirrored about y
+            const Vec3 q = m + r * (2.0 / r.y), o = m + r * (1.5 / r.y);
+            Spectrum want(0.0);
+            const Expected e = mirror_closed_form(q);
+            if (e.margin < 1e-6 || occluder_margin(o) < 1e-6 ||
+                occluder_margin(0.5 * (q + k_light)) < 1e-6)
+                continue;
+            if (std::fabs(q.x) < 2.0 && std::fabs(q.z) < 2.0 && !in_occluder(o))
+                want = fresnel_conductor(w.y, k_eta, k_k) * (direct(q) + albedo / M_PI * e.e);
+            const RadianceSample got = in->radiance(Ray{c, -w}, rng, nullptr);
+            expect_near_spectrum(got.total, want, 1e-9, "via mirror", k);
+            EXPECT_EQ(got.caustic, Spectrum(0.0)) << "ray " << k;
+            via_mirror += want.x > 0.0 && e.e.x > 0.0;
+        }
+    }
+    EXPECT_GT(with_caustic, 30);
+    EXPECT_GT(via_mirror, 30);
+}
+
 // Same (seed, stream, sample): bit-identical, also when the lazily built cell samplers
 // are raced for by two threads on a fresh integrator.
 TEST(IntegratorDeterminism, SameCountersGiveBitIdenticalEstimates) {
