@@ -2,6 +2,7 @@
 #include "client/render/caustic_estimator.h"
 
 #include <cmath>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
@@ -172,7 +173,10 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
                     sum += tuple_contribution(k, cell.tuples()[e], x, side, stats);
             continue;
         }
-        const table::CellSampler& s = sampler(p, ci, cj);
+        std::optional<table::CellSampler> local;
+        if (!m_options.cache_cell_samplers)
+            local.emplace(p.table->cell(ci, cj), m_options.gamma);
+        const table::CellSampler& s = local ? *local : sampler(p, ci, cj);
         if (s.bin_count() == 0)
             continue;
         uniforms.resize(s.bin_count());

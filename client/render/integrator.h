@@ -14,7 +14,9 @@
 //  - A diffuse surface scatters f = albedo / pi between directions on its front side (the
 //    side its normal points to), or on the same side when two-sided; else 0.
 //  - Only the chains the tables cover carry caustic light (the scene's effects).
-//  - Specular vertices on camera paths: conductors reflect with Fresnel per channel;
+//  - Specular vertices on camera paths: conductors reflect with Fresnel per channel,
+//    one-sided like the solver's R paths (the camera on the shading-normal side, the
+//    reflected ray on the geometric side that normal is on; else the path ends black);
 //    dielectrics reflect or refract, chosen with probability F; radiance through a
 //    refraction is scaled by (1 - F) / eta^2 with eta = n_transmitted / n_incident
 //    along the camera ray (pbrt-v4's etap; radiance / n^2 is invariant, so a camera in
@@ -43,16 +45,22 @@ enum class RenderMode { bounded, enumerate, lighttrace };
 
 struct IntegratorOptions {
     // bounded: P_T from the cell sampler; enumerate: every listed tuple with P = 1;
-    // lighttrace: no caustic estimator on camera paths (the light tracer adds caustics).
+    // lighttrace: no caustic estimator on camera paths (the light tracer adds caustics);
+    // caustic_irradiance() then enumerates (P = 1).
     RenderMode mode = RenderMode::bounded;
     table::GammaChoice gamma;      // bounded mode only
     int max_specular_depth = 10;   // specular bounces along a camera path
     solve::SolveOptions solve;     // per-tuple exact path solve
+    // bounded mode: keep each cell's table::CellSampler after its first use (about 24
+    // bytes per entry + 150 per cell once all are built) instead of rebuilding it per
+    // lookup (about 1 us per lookup on plane1k's 26 entries per cell). Same estimates.
+    bool cache_cell_samplers = true;
 };
 
 // Counters of one or many estimates (summed by the caller).
 struct IntegratorStats {
-    std::uint64_t lookups = 0;        // caustic estimator calls (cell lookups)
+    std::uint64_t lookups = 0;        // cell lookups (one per table of the receiver
+                                      // per caustic estimate)
     std::uint64_t tuples_solved = 0;  // selected tuples passed to the solver
     std::uint64_t paths_found = 0;    // admissible paths returned by the solver
     std::uint64_t paths_visible = 0;  // of those, with both segments unoccluded

@@ -19,7 +19,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -227,7 +226,7 @@ void check_cells(const Case& c, const table::GammaChoice& gamma, const char* lab
             cells.push_back({below, j * res + i});
         }
     std::sort(cells.rbegin(), cells.rend());
-    const int n = std::getenv("CELL_N") ? std::atoi(std::getenv("CELL_N")) : 600;
+    constexpr int n = 600;
     for (int q = 0; q < 3; ++q) {
         const geometry::CellIndex ci{cells[static_cast<std::size_t>(q)].second % res,
                                      cells[static_cast<std::size_t>(q)].second / res};

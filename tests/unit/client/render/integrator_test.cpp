@@ -209,7 +209,7 @@ TEST(IntegratorFlatMirror, RadianceAddsCausticsSeenDirectlyAndViaTheMirror) {
 }
 
 // Same (seed, stream, sample): bit-identical, also when the lazily built cell samplers
-// are raced for by two threads on a fresh integrator.
+// are raced for by two threads on a fresh integrator, and without the sampler cache.
 TEST(IntegratorDeterminism, SameCountersGiveBitIdenticalEstimates) {
     testing::TempDir dir;
     auto ts = build_scene(k_mirror_scene, dir.path());
@@ -218,7 +218,9 @@ TEST(IntegratorDeterminism, SameCountersGiveBitIdenticalEstimates) {
     opt.gamma.value = 2.0;  // many P < 1 (bounds are O(1) here)
     auto serial = Integrator::create(ts->scene, *ts->embree, ts->tables, opt);
     auto racing = Integrator::create(ts->scene, *ts->embree, ts->tables, opt);
-    ASSERT_TRUE(serial && racing);
+    opt.cache_cell_samplers = false;
+    auto uncached = Integrator::create(ts->scene, *ts->embree, ts->tables, opt);
+    ASSERT_TRUE(serial && racing && uncached);
     constexpr int n = 600;
     std::vector<Vec3> points(n);
     std::mt19937_64 gen(7);
@@ -245,6 +247,7 @@ TEST(IntegratorDeterminism, SameCountersGiveBitIdenticalEstimates) {
         const auto kk = static_cast<std::size_t>(k);
         EXPECT_EQ(a[kk], b[kk]) << "point " << k;
         EXPECT_EQ(a[kk], estimate(*serial, k, 3)) << "point " << k;
+        EXPECT_EQ(a[kk], estimate(*uncached, k, 3)) << "point " << k;
         differs_by_sample += !(estimate(*serial, k, 4) == a[kk]);
     }
     // The estimate is random: another sample index changes some of them.
