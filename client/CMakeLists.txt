@@ -7,3 +7,14 @@ add_executable(caustics-bounds cli/bounds_main.cpp cli/scene_summary.cpp
 target_link_libraries(caustics-bounds PRIVATE caustics_common caustics_warnings)
 target_compile_definitions(caustics-bounds PRIVATE
   CAUSTICS_VERSION="${PROJECT_VERSION}")
+
+# The render driver (light tracer, film and passes) belongs to caustics_render too; its
+# sources are listed here, next to the caustics-render tool that drives it.
+target_sources(caustics_render PRIVATE render/light_tracer.cpp render/renderer.cpp)
+
+# caustics-render: the render worker (CONTRACT.md). Tables come from render_tables.cpp.
+add_executable(caustics-render cli/render_main.cpp cli/render_options.cpp
+  cli/render_output.cpp cli/render_tables.cpp cli/scene_summary.cpp)
+target_link_libraries(caustics-render PRIVATE caustics_render caustics_image
+  caustics_common caustics_warnings)
+target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")

@@ -10,3 +10,8 @@ target_link_libraries(unit_render_tests PRIVATE caustics_render)
 caustics_add_unit_test(unit_integrator_tests integrator_test.cpp radiance_test.cpp
   caustic_estimator_test.cpp flat_refraction_test.cpp)
 target_link_libraries(unit_integrator_tests PRIVATE caustics_render caustics_test_support)
+
+# Render driver tests: the light tracer against closed forms (flat mirror, flat water,
+# camera splat weight) and the renderer's modes against each other.
+caustics_add_unit_test(unit_render_driver_tests light_tracer_test.cpp renderer_test.cpp)
+target_link_libraries(unit_render_driver_tests PRIVATE caustics_render caustics_test_support)

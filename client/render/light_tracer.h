@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: Apache-2.0
+// LightTracer: the plain unbiased baseline (`--mode lighttrace`): photons from each point
+// light through the specular surfaces to the first diffuse hit, kept when their specular
+// events form a chain the tables cover (the conventions of integrator.h), then splatted
+// to the camera or deposited in receiver cells.
+//
+// Emission: for light l, uniformly over the cone of directions around the bounding
+// sphere (centre c, radius r) of the specular objects that can hold the first event of a
+// covered chain: cos(theta) = 1 - xi (1 - cos_max), cos_max = sqrt(1 - r^2 / |c - L|^2),
+// pdf = 1 / Omega, Omega = 2 pi (1 - cos_max); the whole sphere (Omega = 4 pi) when the
+// light is inside it. Every specular-first path starts inside the cone, so nothing it
+// misses can carry caustic light. Of N photons, each starts with flux
+//   Phi_0 = I Omega / N    (W per channel: I dw / (N pdf)),
+// so that E[sum_k Phi_k 1(x_k in A)] = int_A E dA for every receiver area A: the photons
+// estimate the caustic irradiance E (ALGORITHM-render §6.3: E = F I dw_L / dA_x).
+//
+// Events (the same admissibility as solve::solve_paths, so every mode counts the same
+// paths): a conductor hit needs the light on the shading-normal side, d . n < 0, and
+// (g . -d)(g . n) > 0 (g the geometric normal); the photon reflects about the
+// interpolated shading normal and its flux is multiplied by fresnel_conductor per
+// channel. A dielectric hit reflects with probability F = fresnel_dielectric and refracts
+// otherwise, the flux unchanged either way (the choice probability cancels F and 1 - F;
+// flux, not radiance, so no eta^2). A photon is dropped as soon as its events (kind and
+// object) are no prefix of a covered chain, or when it lands on a diffuse surface that
+// is not a receiver of a covered chain, or on a receiver's back (unless two-sided).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "client/render/bsdf.h"
+#include "client/render/camera.h"
+#include "client/render/embree_scene.h"
+#include "client/render/sample_rng.h"
+#include "common/scene/scene.h"
+#include "common/table/table.h"
+#include "common/util/result.h"
+
+namespace caustics::render {
+
+// One (light, receiver, chain) whose caustic light the tables carry, and the objects
+// whose triangles the chain's specular vertices may lie on (sorted object ids).
+struct CoveredChain {
+    scene::Chain chain = scene::Chain::R;
+    std::size_t light = 0;
+    std::size_t receiver = 0;
+    std::vector<std::uint32_t> objects;
+
+    friend bool operator==(const CoveredChain&, const CoveredChain&) = default;
+};
+
+// Returns the chains the tables cover (from their headers and tuple spaces), in table
+// order.
+std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables);
+
+// Returns what bounds::compute_tables would compute for the scene without computing it:
+// every one-bounce chain (R, T) in scene.effects with specular objects of its kind
+// (bounds::specular_objects_for), for every light and receiver. Lighttrace mode uses it
+// (it needs no tables); a unit test keeps it equal to covered_chains(compute_tables()).
+std::vector<CoveredChain> covered_chains(const scene::Scene& scene);
+
+// The emission cone of one light.
+struct EmissionCone {
+    Vec3 axis{0.0, 0.0, 1.0};  // unit, light -> sphere centre
+    double cos_max = -1.0;     // -1: the whole sphere
+    double solid_angle = 0.0;  // Omega; 0: this light has no covered chain (no photons)
+};
+
+// A photon that arrived at a receiver after a covered chain.
+struct PhotonHit {
+    std::size_t light = 0;
+    std::size_t receiver = 0;  // Scene::receivers index
+    Vec3 point{0.0};           // on the receiver quad
+    Vec3 direction{0.0};       // unit direction of travel at arrival
+    Spectrum flux{0.0};        // Phi_0 times the Fresnel factors (W per channel)
+};
+
+// One light-tracing splat: the photon's contribution to pixel (x, y).
+struct Splat {
+    int x = 0;
+    int y = 0;
+    Spectrum value{0.0};
+};
+
+// Counters (summed by the caller).
+struct LightTraceStats {
+    std::uint64_t emitted = 0;   // photons traced
+    std::uint64_t landed = 0;    // photons returned by trace_photon
+    std::uint64_t splatted = 0;  // of those, splats that reached the image
+};
+
+class LightTracer {
+public:
+    // Prepares the emission cones. Fails (invalid_argument) when a covered chain names a
+    // light, receiver or object the scene does not have. References must outlive it.
+    static Result<LightTracer> create(const scene::Scene& scene, const EmbreeScene& embree,
+                                      std::vector<CoveredChain> covered);
+
+    // Returns the cone photons of `light` are emitted in (solid_angle 0: none).
+    const EmissionCone& cone(std::size_t light) const { return m_cones[light]; }
+    // Returns the number of lights (cones).
+    std::size_t light_count() const { return m_cones.size(); }
+
+    // Traces one photon of `light`, one of `photon_count` emitted in this pass (its
+    // starting flux is I Omega / photon_count). Returns where it lands on a receiver
+    // after a covered chain, or nullopt. Thread-safe (const).
+    std::optional<PhotonHit> trace_photon(std::size_t light, std::uint64_t photon_count,
+                                          SampleRng& rng, LightTraceStats* stats) const;
+
+    // Returns the pixel and value of the eye connection of `hit`, or nullopt when the
+    // eye is behind the receiver side the photon arrived on, the point projects outside
+    // the image or the segment to the eye is occluded. Thread-safe (const).
+    std::optional<Splat> splat(const PhotonHit& hit, const Camera& camera) const;
+
+    // Returns the receiver albedo / pi: the diffuse BSDF of receiver `receiver`.
+    Spectrum receiver_brdf(std::size_t receiver) const;
+
+private:
+    LightTracer() = default;
+    bool prefix_covered(std::size_t light, const std::uint8_t* kinds,
+                        const std::uint32_t* objects, std::size_t length) const;
+    bool chain_covered(std::size_t light, std::size_t receiver, const std::uint8_t* kinds,
+                       const std::uint32_t* objects, std::size_t length) const;
+
+    const scene::Scene* m_scene = nullptr;
+    const EmbreeScene* m_embree = nullptr;
+    std::vector<CoveredChain> m_covered;
+    std::vector<EmissionCone> m_cones;  // per light
+    std::size_t m_max_events = 0;       // longest covered chain
+};
+
+}  // namespace caustics::render
