@@ -18,3 +18,11 @@ add_executable(caustics-render cli/render_main.cpp cli/render_options.cpp
 target_link_libraries(caustics-render PRIVATE caustics_render caustics_image
   caustics_common caustics_warnings)
 target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")
+
+# caustics-cache: the cache inspection CLI (CONTRACT.md). Offline it opens the server's
+# DB through caustics_store; the --server backend comes with the gRPC client.
+add_executable(caustics-cache cli/cache_main.cpp cli/cache_commands.cpp cli/cache_admin.cpp
+  cli/cache_db_backend.cpp cli/cache_format.cpp cli/cache_json.cpp)
+target_link_libraries(caustics-cache PRIVATE caustics_store caustics_common
+  nlohmann_json::nlohmann_json caustics_warnings)
+target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")

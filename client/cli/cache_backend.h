@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: Apache-2.0
+// CacheBackend: what `caustics-cache` needs from a cache, behind one interface, so that
+// the same commands run offline on a DB file (--db, DbCacheBackend) or against a live
+// server (--server, over gRPC). Records are the store's own types (server/store/store.h,
+// plain structs); a gRPC backend fills them from the service's reply messages.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/table/table.h"
+#include "common/util/result.h"
+#include "server/store/store.h"
+
+namespace caustics::cli {
+
+// Counters and totals, as `caustics-cache stats` prints them.
+struct CacheStats {
+    store::StatCounters counters;
+    store::StoreSummary summary;
+};
+
+class CacheBackend {
+  public:
+    virtual ~CacheBackend() = default;
+
+    // Returns e.g. "db /var/lib/caustics/cache.db" or "server 127.0.0.1:50051".
+    virtual std::string describe() const = 0;
+    // Returns every table row (with mesh hashes), ordered by key.
+    virtual Result<std::vector<store::TableRecord>> list_tables() = 0;
+    // Returns every stored mesh, ordered by hash.
+    virtual Result<std::vector<store::MeshRecord>> list_meshes() = 0;
+    // Returns the row of `key`, or nullopt when there is none.
+    virtual Result<std::optional<store::TableRecord>> find_table(const table::TableKey& key) = 0;
+    // Returns the persistent counters and the store totals.
+    virtual Result<CacheStats> stats() = 0;
+    // Re-reads and checks one table (size, checksum, decode, header). Changes nothing;
+    // status `missing` when there is no such table.
+    virtual Result<store::VerifyResult> verify(const table::TableKey& key) = 0;
+    // Returns the decoded table for export, or nullopt when absent or unusable. Does not
+    // count as a client fetch (no hit counted, last_access unchanged).
+    virtual Result<std::optional<table::Table>> fetch_table(const table::TableKey& key) = 0;
+    // Removes the table `key` (with dry_run: only reports whether it exists). Returns
+    // whether there was such a table.
+    virtual Result<bool> evict(const table::TableKey& key, bool dry_run) = 0;
+    // Removes tables not accessed for `age_seconds` and meshes nothing uses any more
+    // (store.h evict_older_than). Returns what was (with dry_run: would be) removed.
+    virtual Result<store::EvictReport> evict_older_than(std::int64_t age_seconds,
+                                                        bool dry_run) = 0;
+};
+
+// Opens the DB file offline. `writable` = false opens it read-only (SQLITE_OPEN_READONLY,
+// nothing written or migrated; every command but a real evict); writable opens an
+// existing file read-write. Fails as SqliteStore::open (not_found for a missing file).
+Result<std::unique_ptr<CacheBackend>> open_db_backend(const std::filesystem::path& path,
+                                                      bool writable);
+
+// Connects to a live server at HOST:PORT. Fails until the gRPC client (client/net)
+// provides it: returns invalid_argument saying so.
+Result<std::unique_ptr<CacheBackend>> open_server_backend(const std::string& address);
+
+} // namespace caustics::cli

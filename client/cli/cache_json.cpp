@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "client/cli/cache_json.h"
+
+#include <cstdio>
+#include <string>
+
+namespace caustics::cli {
+
+std::string checksum_hex(std::uint64_t checksum) {
+    char text[24];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(checksum));
+    return text;
+}
+
+Json table_json(const store::TableRecord& row, std::int64_t now) {
+    Json meshes = Json::array();
+    for (const auto& hash : row.mesh_hashes)
+        meshes.push_back(hash.to_hex());
+    Json j;
+    j["key"] = store::key_to_hex(row.key);
+    j["meshes"] = std::move(meshes);
+    j["chain"] = std::string(scene::chain_name(row.chain));
+    j["light"] = row.light;
+    j["receiver"] = row.receiver;
+    j["res"] = row.res;
+    j["entries"] = row.entries;
+    j["payload_bytes"] = row.payload_bytes;
+    j["format_version"] = row.format_version;
+    j["checksum"] = checksum_hex(row.checksum);
+    j["compute_seconds"] = row.compute_seconds;
+    j["created_at"] = row.created_at;
+    j["last_access"] = row.last_access;
+    j["age_seconds"] = now - row.last_access;
+    j["producer"] = row.producer;
+    j["params"] = row.params;
+    return j;
+}
+
+Json mesh_json(const store::MeshRecord& mesh) {
+    Json j;
+    j["hash"] = mesh.hash.to_hex();
+    j["triangles"] = mesh.triangles;
+    j["bytes"] = mesh.bytes;
+    j["created_at"] = mesh.created_at;
+    return j;
+}
+
+Json verify_json(const store::VerifyResult& result) {
+    Json j;
+    j["key"] = store::key_to_hex(result.key);
+    j["status"] = std::string(store::verify_status_name(result.status));
+    j["message"] = result.message;
+    return j;
+}
+
+} // namespace caustics::cli

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: Apache-2.0
+// JSON forms of the cache records for `caustics-cache --json` (field names are an
+// interface: scripts read them; add fields, never rename).
+#pragma once
+
+#include <cstdint>
+
+#include <nlohmann/json.hpp>
+
+#include "client/cli/cache_backend.h"
+
+namespace caustics::cli {
+
+using Json = nlohmann::ordered_json;
+
+// {"key", "meshes": [hex...], "chain", "light", "receiver", "res", "entries",
+//  "payload_bytes", "format_version", "checksum" (16 hex digits), "compute_seconds",
+//  "created_at", "last_access", "age_seconds" (now - last_access), "producer", "params"}
+Json table_json(const store::TableRecord& row, std::int64_t now);
+
+// {"hash", "triangles", "bytes", "created_at"}
+Json mesh_json(const store::MeshRecord& mesh);
+
+// {"key", "status", "message"}
+Json verify_json(const store::VerifyResult& result);
+
+// Returns the 16 lowercase hex digits of a 64-bit checksum.
+std::string checksum_hex(std::uint64_t checksum);
+
+} // namespace caustics::cli

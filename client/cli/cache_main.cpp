@@ -1,0 +1,175 @@
+// SPDX-License-Identifier: Apache-2.0
+// caustics-cache: inspects and maintains the precompute cache, offline on its DB file or
+// against a live server (CONTRACT.md).
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "client/cli/cache_backend.h"
+#include "client/cli/cache_commands.h"
+#include "client/cli/cache_format.h"
+
+namespace {
+
+constexpr const char* k_usage =
+    R"(usage: caustics-cache (--server HOST:PORT | --db PATH) COMMAND [options]
+
+Inspects and maintains the caustics precompute cache: tables keyed by mesh hash.
+
+Commands:
+  ls                           tables by mesh hash: chain, light, receiver, res, entries,
+                               size, age (since last access)
+  show KEY                     every stored field of one table and its parameters
+  stats                        hits, misses, computed, bytes served, corrupt entries, ...
+                               and the store's totals
+  verify [KEY]                 re-check sizes, checksums and decoding of one or all tables
+                               (exit 1 if any fails)
+  evict KEY                    remove one table
+  evict --older-than DURATION  remove tables not accessed for DURATION (30d, 12h, 90m,
+                               45s, 2w, or sums like 1d12h) and meshes nothing uses
+  export KEY --csv OUT.csv     write the table's entries as caustics-bounds CSV
+KEY is 32 hex digits or a unique prefix of at least 4.
+
+Common options:
+  --db PATH        work offline on the server's SQLite file (read-only, except evict)
+  --server H:P     talk to a live caustics-server
+  --json           machine-readable output (ls, show, stats, verify, evict --older-than)
+  --dry-run        evict: only print what would be removed
+
+Options for scripting or debugging:
+  -h, --help       show this help
+  --version        print the version
+
+Exit status: 0 on success; 1 on an error (unreadable store, unknown key, a table that
+fails verify); 2 on a usage error.
+)";
+
+[[noreturn]] void usage_error(const std::string& message) {
+    std::fprintf(stderr, "caustics-cache: %s\n(see caustics-cache --help)\n", message.c_str());
+    std::exit(2);
+}
+
+struct Options {
+    std::optional<std::string> server;
+    std::optional<std::string> db;
+    std::optional<std::string> older_than_text;
+    caustics::cli::CacheCommand command;
+};
+
+Options parse_options(int argc, char** argv) {
+    Options o;
+    for (int k = 1; k < argc; ++k) {
+        const std::string_view arg = argv[k];
+        auto value = [&](std::string_view flag) -> std::string {
+            if (k + 1 >= argc)
+                usage_error(std::string(flag) + " needs a value");
+            return argv[++k];
+        };
+        if (arg == "-h" || arg == "--help") {
+            std::fputs(k_usage, stdout);
+            std::exit(0);
+        } else if (arg == "--version") {
+            std::printf("caustics-cache %s\n", CAUSTICS_VERSION);
+            std::exit(0);
+        } else if (arg == "--server") {
+            o.server = value(arg);
+        } else if (arg == "--db") {
+            o.db = value(arg);
+        } else if (arg == "--json") {
+            o.command.json = true;
+        } else if (arg == "--dry-run") {
+            o.command.dry_run = true;
+        } else if (arg == "--older-than") {
+            o.older_than_text = value(arg);
+        } else if (arg == "--csv") {
+            o.command.csv = value(arg);
+        } else if (arg.starts_with("-")) {
+            usage_error("unknown option '" + std::string(arg) + "'");
+        } else if (o.command.name.empty()) {
+            o.command.name = arg;
+        } else {
+            o.command.args.emplace_back(arg);
+        }
+    }
+    if (o.server.has_value() == o.db.has_value())
+        usage_error("give exactly one of --server HOST:PORT and --db PATH");
+    auto& c = o.command;
+    if (c.name.empty())
+        usage_error("no command given (ls, show, stats, verify, evict, export)");
+    auto max_args = [&](std::size_t n) {
+        if (c.args.size() > n)
+            usage_error(c.name + ": unexpected argument '" + c.args[n] + "'");
+    };
+    auto need_key = [&] {
+        if (c.args.empty())
+            usage_error(c.name + " needs a KEY");
+        max_args(1);
+    };
+    if (c.name == "ls" || c.name == "stats") {
+        max_args(0);
+    } else if (c.name == "show") {
+        need_key();
+    } else if (c.name == "verify") {
+        max_args(1);
+    } else if (c.name == "evict") {
+        if (o.older_than_text) {
+            max_args(0);
+            c.older_than = caustics::cli::parse_duration(*o.older_than_text);
+            if (!c.older_than)
+                usage_error("--older-than expects a duration like 30d, 12h, 90m, 45s, 2w "
+                            "or 1d12h, got '" + *o.older_than_text + "'");
+        } else {
+            if (c.args.empty())
+                usage_error("evict needs a KEY or --older-than DURATION");
+            need_key();
+            if (c.json)
+                usage_error("--json applies to evict --older-than, not to evict KEY");
+        }
+    } else if (c.name == "export") {
+        need_key();
+        if (!c.csv)
+            usage_error("export needs --csv OUT.csv");
+        if (c.json)
+            usage_error("--json does not apply to export");
+    } else {
+        usage_error("unknown command '" + c.name +
+                    "' (ls, show, stats, verify, evict, export)");
+    }
+    if (c.dry_run && c.name != "evict")
+        usage_error("--dry-run only applies to evict");
+    if (o.older_than_text && c.name != "evict")
+        usage_error("--older-than only applies to evict");
+    if (c.csv && c.name != "export")
+        usage_error("--csv only applies to export");
+    return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Options options = parse_options(argc, argv);
+    const auto& command = options.command;
+    // Offline, only a real eviction opens the file writable.
+    const bool writable = command.name == "evict" && !command.dry_run;
+    auto backend = options.db ? caustics::cli::open_db_backend(*options.db, writable)
+                              : caustics::cli::open_server_backend(*options.server);
+    if (!backend) {
+        std::fprintf(stderr, "caustics-cache: error: %s\n", backend.error().message.c_str());
+        return 1;
+    }
+    auto& b = **backend;
+    if (command.name == "ls")
+        return caustics::cli::run_ls(b, command, std::cout, std::cerr);
+    if (command.name == "show")
+        return caustics::cli::run_show(b, command, std::cout, std::cerr);
+    if (command.name == "stats")
+        return caustics::cli::run_stats(b, command, std::cout, std::cerr);
+    if (command.name == "verify")
+        return caustics::cli::run_verify(b, command, std::cout, std::cerr);
+    if (command.name == "evict")
+        return caustics::cli::run_evict(b, command, std::cout, std::cerr);
+    return caustics::cli::run_export(b, command, std::cout, std::cerr);
+}
