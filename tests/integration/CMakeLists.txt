@@ -7,6 +7,24 @@ add_test(NAME bounds_cli
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(bounds_cli PROPERTIES LABELS integration TIMEOUT 900)
 
+# caustics-server over loopback (real SQLite file in a temp dir, in-process server or the
+# binary as a child process), driven through the generated caustics.v1 stubs.
+add_executable(server_integration_test
+  server_harness.cpp
+  server_cache_test.cpp
+  server_errors_test.cpp
+  server_key_test.cpp
+  server_load_test.cpp
+  server_restart_test.cpp)
+target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_warnings
+  GTest::gtest_main)
+target_compile_definitions(server_integration_test PRIVATE
+  CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes"
+  CAUSTICS_SERVER_BINARY="$<TARGET_FILE:caustics-server>")
+add_dependencies(server_integration_test caustics-server)
+gtest_discover_tests(server_integration_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration TIMEOUT 600)
+
 # caustics-cache --db on a store file filled by caustics-cache-fixture (the tables of two
 # small scenes, computed in-process, with their mesh), checked against caustics-bounds.
 add_executable(caustics-cache-fixture cache_fixture_main.cpp)
