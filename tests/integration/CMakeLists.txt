@@ -24,6 +24,9 @@ target_compile_definitions(server_integration_test PRIVATE
 add_dependencies(server_integration_test caustics-server)
 gtest_discover_tests(server_integration_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration TIMEOUT 600)
+add_test(NAME server_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_cli_test.sh $<TARGET_FILE:caustics-server>)
+set_tests_properties(server_cli PROPERTIES LABELS integration TIMEOUT 120)
 
 # caustics-cache --db on a store file filled by caustics-cache-fixture (the tables of two
 # small scenes, computed in-process, with their mesh), checked against caustics-bounds.

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
+# Command-line test of caustics-server: --help and --version, usage errors (exit 1 with a
+# "caustics-server:" message), the listen policy (no 0.0.0.0 without --allow-remote and a
+# token file), a start on an ephemeral loopback port, and a clean SIGTERM shutdown.
+#
+# usage: server_cli_test.sh CAUSTICS_SERVER
+# Every check runs; the script exits 1 at the end if any failed.
+set -uo pipefail
+
+if [[ $# -ne 1 ]]; then
+    echo "usage: $0 CAUSTICS_SERVER" >&2
+    exit 2
+fi
+SERVER=$1
+[[ -x $SERVER ]] || { echo "FAIL: $SERVER is not executable" >&2; exit 1; }
+WORK=$(mktemp -d "${TMPDIR:-/tmp}/server_cli.XXXXXX")
+pid=""
+cleanup() { [[ -n $pid ]] && kill -9 "$pid" 2>/dev/null; rm -rf "$WORK"; }
+trap cleanup EXIT
+failures=0
+fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
+
+# expect_error NAME PATTERN ARGS...: exit 1, stderr matches PATTERN.
+expect_error() {
+    local name=$1 pattern=$2
+    shift 2
+    "$SERVER" "$@" >"$WORK/out" 2>"$WORK/err"
+    local rc=$?
+    [[ $rc -eq 1 ]] || fail "$name: exit $rc, expected 1"
+    grep -q -- "$pattern" "$WORK/err" || fail "$name: stderr lacks '$pattern': $(cat "$WORK/err")"
+}
+
+"$SERVER" --help >"$WORK/help" || fail "--help exited non-zero"
+for word in --listen --db --threads --max-mesh-bytes --max-message-bytes --max-jobs \
+            --token-file --allow-remote "Common options" "Limits"; do
+    grep -q -- "$word" "$WORK/help" || fail "--help does not mention $word"
+done
+"$SERVER" --version | grep -q '^caustics-server [0-9]' || fail "--version"
+
+expect_error "unknown option" "unknown option '--bogus'" --bogus
+expect_error "missing value" "--db: missing value" --db
+expect_error "bad number" "--threads: expected an integer" --threads many
+expect_error "bad size" "--max-mesh-bytes: expected a size" --max-mesh-bytes 12X
+expect_error "0.0.0.0 refused" "not a loopback address" --listen 0.0.0.0:50051 --db "$WORK/a.db"
+expect_error "LAN address refused" "not a loopback address" --listen 192.168.1.2:1 --db "$WORK/a.db"
+expect_error "remote needs a token" "needs --token-file" --listen 0.0.0.0:50051 --allow-remote \
+    --db "$WORK/a.db"
+printf 'short\n' >"$WORK/short.token"
+expect_error "short token" "at least 16 characters" --token-file "$WORK/short.token" \
+    --db "$WORK/a.db"
+expect_error "missing token file" "cannot read the token file" --token-file "$WORK/none" \
+    --db "$WORK/a.db"
+mkdir -p "$WORK/not-a-db"
+expect_error "unopenable db" "caustics-server: error:" --listen 127.0.0.1:0 --db "$WORK/not-a-db"
+[[ ! -e $WORK/a.db ]] || fail "a refused start created the DB"
+
+# A real start on an ephemeral port, then SIGTERM.
+printf 'a-token-of-at-least-16-chars\n' >"$WORK/good.token"
+"$SERVER" --listen 127.0.0.1:0 --db "$WORK/cache.db" --port-file "$WORK/port" \
+    --token-file "$WORK/good.token" 2>"$WORK/log" &
+pid=$!
+for _ in $(seq 1 500); do [[ -s $WORK/port ]] && break; sleep 0.02; done
+if [[ -s $WORK/port ]]; then
+    port=$(cat "$WORK/port")
+    [[ $port =~ ^[0-9]+$ && $port -gt 0 ]] || fail "port file holds '$port'"
+    grep -q "listening on 127.0.0.1:0 (port $port)" "$WORK/log" || fail "no listening line"
+    grep -q "token required" "$WORK/log" || fail "the log does not say a token is required"
+    [[ -e $WORK/cache.db ]] || fail "no DB file created"
+else
+    fail "the server did not write its port: $(cat "$WORK/log")"
+fi
+kill -TERM "$pid"
+wait "$pid"
+rc=$?
+pid=""
+[[ $rc -eq 0 ]] || fail "SIGTERM exit $rc"
+grep -q "shutdown clean" "$WORK/log" || fail "no 'shutdown clean' line: $(cat "$WORK/log")"
+
+if [[ $failures -gt 0 ]]; then
+    echo "server_cli: $failures check(s) failed" >&2
+    exit 1
+fi
+echo "server_cli: all checks passed"
