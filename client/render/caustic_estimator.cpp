@@ -8,13 +8,6 @@
 
 namespace caustics::render {
 
-bounds::SpecularTriangle specular_triangle_of(const geometry::Mesh& mesh, std::size_t t) {
-    const geometry::Triangle tri = mesh.triangle(t);
-    const Vec3 n0 = mesh.normal(t, 0);
-    return bounds::SpecularTriangle{tri.p0, tri.e1, tri.e2, n0, mesh.normal(t, 1) - n0,
-                                    mesh.normal(t, 2) - n0};
-}
-
 CausticEstimator::CausticEstimator(const scene::Scene& scene, const EmbreeScene& embree,
                                    std::span<const table::Table> tables,
                                    const IntegratorOptions& options)
@@ -105,7 +98,7 @@ Spectrum CausticEstimator::tuple_contribution(std::size_t table_index, std::uint
     solve::SolveOptions opt = m_options.solve;
     opt.receiver_normal = n_r;  // E_j per unit area of the receiver plane (§6.3)
     const solve::SolveResult solved = solve::solve_paths_with_stats(
-        specular_triangle_of(mesh, ref.triangle), p.light, x, p.event, mat.ior, opt);
+        bounds::specular_triangle_of(mesh, ref.triangle), p.light, x, p.event, mat.ior, opt);
     if (stats) {
         ++stats->tuples_solved;
         stats->paths_found += solved.paths.size();

@@ -69,8 +69,5 @@ private:
 // max(1e-6 * max(1, |coordinate|), 64 float ulps).
 inline constexpr double k_shadow_epsilon = 1e-6;
 
-// Returns triangle t of `mesh` in the bounder's edge form (world space, corner normals
-// as stored: unit), exactly as common/bounds/table_compute.cpp builds it.
-bounds::SpecularTriangle specular_triangle_of(const geometry::Mesh& mesh, std::size_t t);
 
 }  // namespace caustics::render

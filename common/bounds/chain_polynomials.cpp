@@ -12,6 +12,14 @@
 #include "common/math/remainder.h"
 
 namespace caustics::bounds {
+
+SpecularTriangle specular_triangle_of(const geometry::Mesh& mesh, std::size_t t) {
+    const geometry::Triangle tri = mesh.triangle(t);
+    const Vec3 n0 = mesh.normal(t, 0);
+    return SpecularTriangle{tri.p0, tri.e1, tri.e2, n0, mesh.normal(t, 1) - n0,
+                            mesh.normal(t, 2) - n0};
+}
+
 namespace {
 
 using math::Polynomial;

@@ -4,6 +4,7 @@
 // pieces of the irradiance (generalized geometric term) as polynomials.
 #pragma once
 
+#include "common/geometry/mesh.h"
 #include "common/geometry/receiver.h"
 #include "common/geometry/vec.h"
 #include "common/math/polynomial.h"
@@ -16,6 +17,11 @@ struct SpecularTriangle {
     Vec3 p0{0.0}, e1{0.0}, e2{0.0};
     Vec3 n0{0.0}, dn1{0.0}, dn2{0.0};
 };
+
+// Returns triangle t of `mesh` in edge form (world space, the mesh's unit corner normals):
+// the one construction the bounder and the renderer's solver share, so both see the
+// same surface.
+SpecularTriangle specular_triangle_of(const geometry::Mesh& mesh, std::size_t t);
 
 // A square or rectangular box [u0, u0 + du] x [v0, v0 + dv] of barycentric coordinates.
 struct Box {

@@ -15,13 +15,6 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-SpecularTriangle specular_triangle(const geometry::Mesh& mesh, std::size_t t) {
-    const geometry::Triangle tri = mesh.triangle(t);
-    const Vec3 n0 = mesh.normal(t, 0);
-    return SpecularTriangle{tri.p0, tri.e1, tri.e2, n0, mesh.normal(t, 1) - n0,
-                            mesh.normal(t, 2) - n0};
-}
-
 std::string parameters_text(const scene::Scene& scene, const BoundParams& p) {
     char text[256];
     std::snprintf(text, sizeof text,
@@ -90,7 +83,7 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
         const Item& item = items[k];
         const auto& mesh = scene.mesh_of(static_cast<std::size_t>(item.object));
         TriangleJob job;
-        job.triangle = specular_triangle(mesh, item.triangle);
+        job.triangle = specular_triangle_of(mesh, item.triangle);
         job.chain = spec.chain;
         job.ior = scene.material_of(static_cast<std::size_t>(item.object)).ior;
         Worker& ws = worker_state[static_cast<std::size_t>(w)];
