@@ -2,6 +2,7 @@
 # Command-line tools. caustics-bounds runs in-process on caustics_common (no server).
 add_subdirectory(image)
 add_subdirectory(render)
+add_subdirectory(net)
 add_executable(caustics-bounds cli/bounds_main.cpp cli/scene_summary.cpp
   cli/bounds_report.cpp)
 target_link_libraries(caustics-bounds PRIVATE caustics_common caustics_warnings)

@@ -38,3 +38,17 @@ add_test(NAME cache_cli
           $<TARGET_FILE:caustics-cache> $<TARGET_FILE:caustics-cache-fixture>
           $<TARGET_FILE:caustics-bounds> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cache_cli PROPERTIES LABELS integration TIMEOUT 600)
+
+# The worker's cache flow (client/net) against the real service library on a loopback
+# port and a SQLite file in a temp dir: miss then hit, bit-equal tables, uploads of
+# missing meshes only, resume after a dropped connection, failures, embedded mode.
+add_executable(worker_integration_test
+  worker_cache_test.cpp
+  worker_drop_proxy.cpp
+  worker_test_env.cpp)
+target_link_libraries(worker_integration_test PRIVATE caustics_net_embedded caustics_warnings
+  GTest::gtest_main)
+target_compile_definitions(worker_integration_test PRIVATE
+  CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes")
+gtest_discover_tests(worker_integration_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS integration TIMEOUT 300)

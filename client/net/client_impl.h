@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: Apache-2.0
+// CacheClient::Impl: the stub, the options, the counters and the retry rule shared by
+// cache_client.cpp and cache_stream.cpp (internal to client/net).
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <grpcpp/grpcpp.h>
+
+#include "caustics/v1/cache_service.grpc.pb.h"
+#include "client/net/cache_client.h"
+#include "client/net/proto_convert.h"
+
+namespace caustics::net {
+
+struct CacheClient::Impl {
+    Impl(std::shared_ptr<grpc::Channel> channel, std::string target, ClientOptions options)
+        : m_channel(std::move(channel)), m_stub(v1::CacheService::NewStub(m_channel)),
+          m_target(std::move(target)), m_options(std::move(options)) {}
+
+    // Returns "server T: WHAT: " for messages.
+    std::string prefix(const char* what) const {
+        return "server " + m_target + ": " + what + ": ";
+    }
+
+    // Returns success when the channel reaches READY within connect_timeout; otherwise
+    // marks the server failed and returns io_error.
+    Result<void> wait_connected() {
+        if (m_failed.load())
+            return fail(ErrorCode::io_error,
+                        "server " + m_target + ": marked failed earlier in this job");
+        const auto deadline = std::chrono::system_clock::now() + m_options.connect_timeout;
+        if (m_in_process || m_channel->WaitForConnected(deadline))
+            return {};
+        m_failed.store(true);
+        {
+            std::lock_guard lock(m_mutex);
+            ++m_stats.server_error;
+        }
+        return fail(ErrorCode::io_error,
+                    "cannot connect to server " + m_target + " within " +
+                        std::to_string(m_options.connect_timeout.count()) + " ms");
+    }
+
+    // Sets the deadline and the token metadata of one attempt.
+    void prepare(grpc::ClientContext& ctx, std::chrono::milliseconds timeout) const {
+        ctx.set_deadline(std::chrono::system_clock::now() + timeout);
+        if (!m_options.token.empty())
+            ctx.AddMetadata("authorization", "Bearer " + m_options.token);
+    }
+
+    static bool is_transport_failure(grpc::StatusCode code) {
+        return code == grpc::StatusCode::UNAVAILABLE ||
+               code == grpc::StatusCode::DEADLINE_EXCEEDED;
+    }
+
+    // Returns the Error for a final non-OK status of call `what`.
+    Error to_error(const char* what, const grpc::Status& status, int attempts) const {
+        ErrorCode code = ErrorCode::io_error;
+        switch (status.error_code()) {
+        case grpc::StatusCode::INVALID_ARGUMENT:
+        case grpc::StatusCode::OUT_OF_RANGE:
+        case grpc::StatusCode::FAILED_PRECONDITION: code = ErrorCode::invalid_argument; break;
+        case grpc::StatusCode::NOT_FOUND: code = ErrorCode::not_found; break;
+        case grpc::StatusCode::INTERNAL:
+        case grpc::StatusCode::UNKNOWN: code = ErrorCode::internal; break;
+        default: break;
+        }
+        std::string message = prefix(what) + status_code_name(status.error_code());
+        if (!status.error_message().empty())
+            message += ": " + status.error_message();
+        if (attempts > 1)
+            message += " (after " + std::to_string(attempts) + " attempts)";
+        return Error{code, std::move(message)};
+    }
+
+    // Runs call(ctx, progressed) with a fresh context per attempt until it returns OK
+    // or a status that is not a transport failure. Transport failures (UNAVAILABLE,
+    // DEADLINE_EXCEEDED) are counted and retried up to max_attempts times in a row (an
+    // attempt that set `progressed` restarts the count), each retry after a backoff
+    // and a wait for the channel to reconnect. When they run out the server is marked
+    // failed. UNAUTHENTICATED also marks it failed (no call can succeed).
+    template <typename Call>
+    Result<void> with_retries(const char* what, std::chrono::milliseconds timeout,
+                              Call&& call) {
+        auto backoff = m_options.retry_backoff;
+        int failures = 0;
+        int attempts = 0;
+        for (;;) {
+            if (m_failed.load())
+                return fail(ErrorCode::io_error, prefix(what) +
+                                                     "server marked failed earlier in this "
+                                                     "job (timeout or connection failure)");
+            grpc::ClientContext ctx;
+            prepare(ctx, timeout);
+            bool progressed = false;
+            ++attempts;
+            const grpc::Status status = call(ctx, progressed);
+            if (status.ok())
+                return {};
+            const grpc::StatusCode code = status.error_code();
+            if (code == grpc::StatusCode::UNAUTHENTICATED)
+                m_failed.store(true);
+            if (!is_transport_failure(code))
+                return tl::unexpected(to_error(what, status, attempts));
+            {
+                std::lock_guard lock(m_mutex);
+                if (code == grpc::StatusCode::DEADLINE_EXCEEDED)
+                    ++m_stats.server_timeout;
+                else
+                    ++m_stats.server_error;
+            }
+            if (progressed) {
+                failures = 0;
+                backoff = m_options.retry_backoff;
+            }
+            if (++failures >= std::max(1, m_options.max_attempts)) {
+                m_failed.store(true);
+                return tl::unexpected(to_error(what, status, attempts));
+            }
+            {
+                std::lock_guard lock(m_mutex);
+                ++m_stats.retries;
+            }
+            std::this_thread::sleep_for(backoff);
+            backoff *= 2;
+            // Give a dropped connection the chance to come back before the next attempt
+            // (its reconnect backoff starts at 1 s); a dead server fails the attempt.
+            if (!m_in_process)
+                m_channel->WaitForConnected(std::chrono::system_clock::now() +
+                                            m_options.connect_timeout);
+        }
+    }
+
+    std::shared_ptr<grpc::Channel> m_channel;
+    std::unique_ptr<v1::CacheService::Stub> m_stub;
+    std::string m_target;
+    ClientOptions m_options;
+    bool m_in_process = false;  // an InProcessChannel (no connectivity API)
+    std::atomic<bool> m_failed{false};
+    mutable std::mutex m_mutex;  // guards m_stats
+    ClientStats m_stats;
+};
+
+}  // namespace caustics::net

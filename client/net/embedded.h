@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: Apache-2.0
+// EmbeddedService: the cache service run inside the worker process on a local SQLite
+// file (DESIGN.md §2 "embedded default"): the same store, scheduler and gRPC handlers
+// as caustics-server, reached through an in-process channel (no socket), so that one
+// command renders a scene with nothing else running and the remote path is the same
+// code behind another channel. It can also listen on a loopback port (tests).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "client/net/cache_client.h"
+#include "common/util/result.h"
+
+namespace grpc {
+class Channel;
+}
+
+namespace caustics::net {
+
+struct EmbeddedOptions {
+    std::filesystem::path db_path;  // empty: default_cache_db()
+    int threads = 0;                // bounder threads per job; 0 = all cores
+    int max_jobs = 1;               // jobs running at once
+    std::string listen;             // empty: in-process only; e.g. "127.0.0.1:0"
+};
+
+class EmbeddedService {
+  public:
+    // Opens (creating the file and its folder when needed) the SQLite store, restarts
+    // jobs an earlier run left unfinished, and starts the service. Fails io_error when
+    // the folder or file cannot be created or opened (or the address not bound),
+    // invalid_argument when the file's schema is newer than this program's.
+    static Result<std::unique_ptr<EmbeddedService>> start(const EmbeddedOptions& options);
+    // Stops the service (in-flight calls get 2 s), waits for running jobs, closes the DB.
+    ~EmbeddedService();
+    EmbeddedService(const EmbeddedService&) = delete;
+    EmbeddedService& operator=(const EmbeddedService&) = delete;
+
+    // Returns a new in-process channel to the service.
+    std::shared_ptr<grpc::Channel> channel();
+    // Returns a client over a new in-process channel; target() reads "embedded:<db>".
+    std::unique_ptr<CacheClient> client(ClientOptions options = {});
+    // Returns the bound TCP port when `listen` was given, else 0.
+    int port() const;
+    // Returns the SQLite file in use.
+    const std::filesystem::path& db_path() const;
+
+    struct State;
+
+  private:
+    explicit EmbeddedService(std::unique_ptr<State> state);
+    std::unique_ptr<State> m_state;
+};
+
+// Returns $XDG_CACHE_HOME/caustics/cache.db, else $HOME/.cache/caustics/cache.db (a
+// relative or empty XDG_CACHE_HOME is ignored, as the XDG spec says). Fails
+// invalid_argument when neither variable gives an absolute path (pass --cache-db).
+Result<std::filesystem::path> default_cache_db();
+
+}  // namespace caustics::net
