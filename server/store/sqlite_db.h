@@ -37,12 +37,16 @@ class Connection {
     // Runs one or more statements that return no rows we need. Fails io_error.
     Result<void> exec(const char* sql);
     // Returns the cached prepared statement for `sql` (prepared on first use), reset and
-    // with cleared bindings when the returned handle dies. Fails io_error on bad SQL.
+    // with cleared bindings when the returned handle dies. The cache is keyed by the
+    // pointer, so `sql` must be a string literal (static storage), and one statement may
+    // not be borrowed twice at once. Fails io_error on bad SQL.
     Result<Statement> prepare(const char* sql);
     // Returns an io_error "<what>: <sqlite message> (<code name>)" for the last failure.
     Error error(std::string_view what, int rc) const;
     // Returns the number of rows changed by the last INSERT/UPDATE/DELETE.
     std::int64_t changes() const;
+    // Returns the largest string or BLOB the connection stores (SQLITE_LIMIT_LENGTH).
+    std::int64_t max_blob_bytes() const { return sqlite3_limit(m_db, SQLITE_LIMIT_LENGTH, -1); }
     sqlite3* handle() const { return m_db; }
     const std::filesystem::path& path() const { return m_path; }
 

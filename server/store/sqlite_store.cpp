@@ -3,6 +3,7 @@
 // are in sqlite_tables.cpp, jobs in sqlite_jobs.cpp.
 #include "server/store/sqlite_store.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 
@@ -51,6 +52,10 @@ Result<std::unique_ptr<sqlite::Connection>> open_writer(const std::filesystem::p
                             "'); is the file on a network file system?");
     }
     CAUSTICS_TRY(db->exec("PRAGMA synchronous = NORMAL"));
+    if (options.max_value_bytes > 0 && options.max_value_bytes < db->max_blob_bytes())
+        sqlite3_limit(db->handle(), SQLITE_LIMIT_LENGTH,
+                      static_cast<int>(std::min<std::int64_t>(options.max_value_bytes,
+                                                              db->max_blob_bytes())));
     CAUSTICS_TRY(migrate(*db));
     return db;
 }

@@ -35,6 +35,9 @@ struct OpenOptions {
     // Reader connections kept open at most (more concurrent readers open extra ones
     // and close them after use).
     int max_idle_readers = 8;
+    // Largest value (payload, mesh bytes) a write may store; 0 keeps SQLite's limit
+    // (SQLITE_LIMIT_LENGTH, 1e9 bytes by default). Only lowers it.
+    std::int64_t max_value_bytes = 0;
     // Unix seconds; the default reads the system clock. Tests inject fixed times.
     std::function<std::int64_t()> clock;
 };

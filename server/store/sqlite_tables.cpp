@@ -140,6 +140,12 @@ Result<void> SqliteStore::put_table(const TableRecord& record,
     row.checksum = payload_checksum(payload);
     row.created_at = row.last_access = m_impl->now();
     return m_impl->write("store a table", [&](sqlite::Connection& db) -> Result<void> {
+        if (static_cast<std::int64_t>(payload.size()) > db.max_blob_bytes())
+            return fail(ErrorCode::invalid_argument,
+                        "put_table " + key_to_hex(record.key) + ": the payload has " +
+                            std::to_string(payload.size()) + " bytes, more than the " +
+                            std::to_string(db.max_blob_bytes()) +
+                            " bytes SQLite stores in one value");
         CAUSTICS_TRY_ASSIGN(auto del, db.prepare("DELETE FROM tables WHERE key = ?"));
         del.bind_blob(1, row.key);
         CAUSTICS_TRY(del.run());

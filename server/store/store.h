@@ -183,8 +183,9 @@ class Store {
     // Stores (or replaces) the table `record.key` with its serialized payload and marks
     // a job with the same key complete, in ONE transaction. Fills the put_table fields of
     // the row (see TableRecord). Fails invalid_argument when the payload's magic, version,
-    // key, chain, light, receiver or res disagrees with `record`. The meshes need not be
-    // stored. Counts table_stored.
+    // key, chain, light, receiver or res disagrees with `record`, or when the payload is
+    // larger than one stored value may be (SQLite: 1e9 bytes by default). The meshes need
+    // not be stored. Counts table_stored.
     virtual Result<void> put_table(const TableRecord& record,
                                    std::span<const std::uint8_t> payload) = 0;
     // Returns the decoded table, or nullopt when absent, corrupt or of a future format

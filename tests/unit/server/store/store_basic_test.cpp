@@ -131,6 +131,27 @@ TEST(SqliteStore, PutTableReplacesAndRejectsMismatchedRecords) {
     EXPECT_EQ(store->list_tables(std::nullopt).value().size(), 1u);
 }
 
+TEST(SqliteStore, PayloadsLargerThanOneValueAreRefusedClearly) {
+    TempDir dir;
+    OpenOptions options;
+    options.max_value_bytes = 64 * 1024;
+    auto opened = SqliteStore::open(dir / "cache.db", options);
+    ASSERT_TRUE(opened);
+    auto& store = **opened;
+    const auto small = testing::random_table(1, scene::Chain::R, 100, 8);
+    const auto large = testing::random_table(2, scene::Chain::R, 40'000, 32);
+    const auto payload = table::serialize(large);
+    ASSERT_GT(payload.size(), 64u * 1024);
+    testing::put(store, small);
+    auto refused = store.put_table(make_table_record(large, {}, "test", 0), payload);
+    ASSERT_FALSE(refused);
+    EXPECT_EQ(refused.error().code, ErrorCode::invalid_argument);
+    EXPECT_NE(refused.error().message.find("more than the 65536 bytes"), std::string::npos)
+        << refused.error().message;
+    EXPECT_FALSE(store.find_table(large.header().key).value());
+    EXPECT_TRUE(store.find_table(small.header().key).value());
+}
+
 TEST(SqliteStore, ListsTablesByMeshHash) {
     TempDir dir;
     auto store = testing::open_store(dir / "cache.db");
