@@ -19,6 +19,8 @@ add_executable(caustics-render cli/render_main.cpp cli/render_options.cpp
 target_link_libraries(caustics-render PRIVATE caustics_render caustics_image
   caustics_common caustics_warnings)
 target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")
+# Tables through the cache service: remote (--server) or embedded (client/net).
+target_link_libraries(caustics-render PRIVATE caustics_net_embedded)
 
 # caustics-cache: the cache inspection CLI (CONTRACT.md). Offline it opens the server's
 # DB through caustics_store; the --server backend comes with the gRPC client.

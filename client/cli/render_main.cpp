@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
     // Tables (none in lighttrace mode: the light tracer needs no precompute).
     cli::AcquiredTables tables;
     if (options.mode != render::RenderMode::lighttrace) {
-        cli::TableRequest request{options.server, threads, !options.quiet};
+        cli::TableRequest request{options.server, threads, !options.quiet,
+                                  options.require_server, options.cache_db};
         auto got = cli::acquire_tables(*scene, request);
         if (!got)
             return error(got.error().message);
@@ -104,8 +105,8 @@ int main(int argc, char** argv) {
         for (const std::string& w : tables.warnings)
             std::fprintf(stderr, "caustics-render: warning: %s\n", w.c_str());
         if (!options.quiet)
-            std::printf("tables: %zu in %.2f s (precompute)\n", tables.tables.size(),
-                        tables.seconds);
+            std::printf("tables: %zu in %.2f s (%s)\n", tables.tables.size(),
+                        tables.seconds, tables.source.c_str());
     } else if (options.server) {
         return error("--server: lighttrace mode uses no tables; omit --server");
     }

@@ -14,8 +14,8 @@ namespace {
 constexpr const char* k_usage =
     R"(usage: caustics-render SCENE.json --out OUT.exr [options]
 
-Renders the scene's caustics with the precomputed Bernstein bound tables (computed
-in-process; the cache service replaces that later) and writes an OpenEXR file: RGB (all
+Renders the scene's caustics with the precomputed Bernstein bound tables (from the
+cache service: embedded on a local DB, or --server) and writes an OpenEXR file: RGB (all
 light), the AOVs "caustic" (the caustic at directly seen receiver points) and "variance"
 (of the RGB mean over passes), and provenance attributes (scene hash, table keys, mode,
 spp, gamma, seed, timings, version, tile).
@@ -47,7 +47,12 @@ Common options:
                        files sum to the whole image (cell rows for --irradiance-map)
 
 Options for scripting or debugging:
-  --server HOST:PORT   use a remote cache service (reserved: not available yet)
+  --server HOST:PORT   get the tables from a remote cache service (caustics-server);
+                       default: the same service embedded, on a local cache DB
+  --cache-db PATH      the embedded cache's SQLite file (default
+                       $XDG_CACHE_HOME/caustics/cache.db, else ~/.cache/caustics/cache.db)
+  --require-server     fail when the cache service cannot deliver the tables, instead of
+                       computing them in-process (same result, not cached)
   --exposure EV        preview exposure in stops (default 0)
   --photons N          lighttrace photons per light per pass (default: one per pixel,
                        or per cell for --irradiance-map)
@@ -154,6 +159,10 @@ RenderOptions parse_render_options(int argc, char** argv) {
             o.out_path = value(arg);
         } else if (arg == "--server") {
             o.server = value(arg);
+        } else if (arg == "--require-server") {
+            o.require_server = true;
+        } else if (arg == "--cache-db") {
+            o.cache_db = value(arg);
         } else if (arg == "--spp") {
             o.spp = static_cast<int>(parse_int(arg, value(arg), 1, 1 << 24));
         } else if (arg == "--time-budget") {

@@ -15,7 +15,9 @@ namespace caustics::cli {
 struct RenderOptions {
     std::string scene_path;
     std::string out_path;                 // ends in .exr
-    std::optional<std::string> server;    // --server HOST:PORT (reserved)
+    std::optional<std::string> server;    // --server HOST:PORT; absent: embedded cache
+    bool require_server = false;          // --require-server: no in-process fallback
+    std::optional<std::string> cache_db;  // --cache-db PATH (embedded cache file)
     std::optional<int> spp;               // default: the scene's render.spp
     std::optional<double> time_budget;    // seconds
     std::optional<double> gamma;          // default: the scene's render.gamma (fixed)

@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// Where caustics-render gets its bound tables. Today: computed in-process by the bounder
-// library (bounds::compute_tables). The cache-service issue replaces the body of
-// acquire_tables with the embedded / remote service (DESIGN.md §2); callers keep this
-// interface.
+// Where caustics-render gets its bound tables (DESIGN.md §2): from a remote cache service
+// (--server HOST:PORT) or, by default, from the same service embedded in the process on
+// a local SQLite file ($XDG_CACHE_HOME/caustics/cache.db, or --cache-db). Either way the
+// worker hashes its meshes locally, uploads only what the service lacks, waits for the
+// precompute jobs (progress on a terminal) and streams the tables. When the service
+// cannot deliver, the tables are computed in-process instead (the same bounder: still
+// unbiased, just not cached), unless --require-server asks to fail.
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,19 +20,26 @@
 namespace caustics::cli {
 
 struct TableRequest {
-    std::optional<std::string> server;  // --server HOST:PORT; absent: embedded
-    int threads = 0;                    // 0: all cores
-    bool progress = true;               // progress bars on a terminal
+    std::optional<std::string> server;    // --server HOST:PORT; absent: embedded
+    int threads = 0;                      // 0: all cores
+    bool progress = true;                 // progress bars and notes on a terminal
+    bool require_server = false;          // --require-server: no in-process fallback
+    std::optional<std::string> cache_db;  // --cache-db PATH (embedded mode)
 };
 
 struct AcquiredTables {
     std::vector<table::Table> tables;   // one per (chain, light, receiver) computed
-    std::vector<std::string> warnings;  // chains called for but not available, with why
+    std::vector<std::string> warnings;  // chains not available, fallbacks, with why
     double seconds = 0.0;               // wall time to obtain them (precompute or fetch)
+    std::string source;                 // e.g. "server 10.0.0.2:50051: 2 cached, 0 computed"
+    std::size_t cached = 0;             // tables the service already had (warm start)
+    std::size_t computed = 0;           // tables computed now (service job or in-process)
 };
 
-// Returns every table the scene calls for. Fails (invalid_argument) when --server is
-// given (not available yet) or the scene's parameters exceed the bounder's limits.
+// Returns every table the scene calls for. Fails when the scene's parameters exceed the
+// bounder's limits, and — with require_server — when the service (remote, or embedded:
+// its DB) cannot deliver: io_error for timeouts and connection failures, else the
+// service's error.
 Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequest& request);
 
 }  // namespace caustics::cli

@@ -28,23 +28,37 @@ struct CacheClient::Impl {
         return "server " + m_target + ": " + what + ": ";
     }
 
-    // Returns success when the channel reaches READY within connect_timeout; otherwise
-    // marks the server failed and returns io_error.
+    // Returns success when the channel reaches READY within connect_timeout. Fails fast
+    // (io_error) when a connection attempt fails (refused, unreachable, bad address) and
+    // after the timeout otherwise; either way the server is marked failed.
     Result<void> wait_connected() {
         if (m_failed.load())
             return fail(ErrorCode::io_error,
                         "server " + m_target + ": marked failed earlier in this job");
+        if (m_in_process)
+            return {};
         const auto deadline = std::chrono::system_clock::now() + m_options.connect_timeout;
-        if (m_in_process || m_channel->WaitForConnected(deadline))
+        grpc_connectivity_state state = m_channel->GetState(true);
+        std::string why;
+        while (state != GRPC_CHANNEL_READY) {
+            if (state == GRPC_CHANNEL_TRANSIENT_FAILURE || state == GRPC_CHANNEL_SHUTDOWN) {
+                why = ": the connection failed (nothing listening there, or unreachable)";
+                break;
+            }
+            if (!m_channel->WaitForStateChange(state, deadline)) {
+                why = " within " + std::to_string(m_options.connect_timeout.count()) + " ms";
+                break;
+            }
+            state = m_channel->GetState(true);
+        }
+        if (state == GRPC_CHANNEL_READY)
             return {};
         m_failed.store(true);
         {
             std::lock_guard lock(m_mutex);
             ++m_stats.server_error;
         }
-        return fail(ErrorCode::io_error,
-                    "cannot connect to server " + m_target + " within " +
-                        std::to_string(m_options.connect_timeout.count()) + " ms");
+        return fail(ErrorCode::io_error, "cannot connect to server " + m_target + why);
     }
 
     // Sets the deadline and the token metadata of one attempt.

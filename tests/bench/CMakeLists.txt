@@ -11,3 +11,13 @@ set_tests_properties(bounds_bench_smoke PROPERTIES LABELS "bench;smoke")
 # Error of a render against a reference (relMSE), used by accuracy_time.py.
 add_executable(caustics-imgdiff imgdiff.cpp)
 target_link_libraries(caustics-imgdiff PRIVATE caustics_image caustics_warnings)
+
+# Table-fetch load test of the cache service: N concurrent worker clients on loopback
+# (throughput, bytes per entry in memory / serialized / on the wire).
+add_executable(caustics-fetch-bench fetch_bench.cpp)
+target_link_libraries(caustics-fetch-bench PRIVATE caustics_net_embedded caustics_warnings)
+# Smoke test: 4 clients on a tiny scene complete with valid tables (no timing asserted).
+add_test(NAME fetch_bench_smoke
+  COMMAND caustics-fetch-bench ${PROJECT_SOURCE_DIR}/tests/bench/scenes/plane1k_coarse.json
+          --clients 4 --threads 2)
+set_tests_properties(fetch_bench_smoke PROPERTIES LABELS "bench;smoke")

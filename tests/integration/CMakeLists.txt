@@ -52,3 +52,12 @@ target_compile_definitions(worker_integration_test PRIVATE
   CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes")
 gtest_discover_tests(worker_integration_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration TIMEOUT 300)
+
+# caustics-render's table acquisition with the real binaries: embedded cache (default
+# location, --cache-db), a caustics-server process (miss, then hit on a re-render), and
+# the server gone (in-process fallback, --require-server failing fast).
+add_test(NAME worker_render
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_render_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-server>
+          $<TARGET_FILE:caustics-cache> ${CAUSTICS_SHARED_DIR}/scenes/meshes)
+set_tests_properties(worker_render PROPERTIES LABELS integration TIMEOUT 300)
