@@ -126,7 +126,9 @@ class CacheCore {
     // Returns counters, store totals and job counts.
     Result<StatsSnapshot> stats();
 
+    // Returns the job scheduler (for WatchJob and shutdown).
     jobs::Scheduler& scheduler() { return m_scheduler; }
+    // Returns the store this core was built on.
     store::Store& store() { return m_store; }
 
   private:

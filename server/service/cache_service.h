@@ -19,7 +19,10 @@ struct ServiceLimits {
 
 class CacheServiceImpl final : public v1::CacheService::Service {
   public:
+    // Serves `core` (which must outlive the service) under `limits`.
     CacheServiceImpl(CacheCore& core, ServiceLimits limits);
+
+    // The RPCs; each one's contract (fields, status codes) is in cache_service.proto.
 
     grpc::Status UploadMesh(grpc::ServerContext* context,
                             grpc::ServerReader<v1::UploadMeshRequest>* reader,

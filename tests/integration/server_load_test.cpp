@@ -25,6 +25,19 @@ TEST(ServerLoad, ThirtyTwoClientsFetchOneTable) {
     const auto decoded = table::deserialize(reference);
     ASSERT_TRUE(decoded.has_value()) << decoded.error().message;
     const std::string key = service::key_bytes(decoded->header().key);
+    // One client alone first (the payload is in the server's cache after obtain_table).
+    {
+        auto stub = server.stub();
+        std::vector<std::uint8_t> one;
+        const auto t0 = std::chrono::steady_clock::now();
+        ASSERT_TRUE(fetch(*stub, key, &one).ok());
+        const double s1 =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_EQ(one, reference);
+        std::printf("load: 1 client x %.2f MiB: %.3f s, %.1f MiB/s\n",
+                    static_cast<double>(reference.size()) / (1 << 20), s1,
+                    static_cast<double>(reference.size()) / (1 << 20) / s1);
+    }
     const v1::GetStatsResponse before = stats(*server.stub());
 
     constexpr int k_clients = 32;

@@ -46,6 +46,27 @@ std::string start_job(Stub& stub, const scene::Scene& sc) {
     return resp.table_key();
 }
 
+// Opens the DB read-only between runs: the file passes SQLite's integrity check, the job
+// row is still `running` and there is no table row (nothing half-written is complete).
+void expect_interrupted_state(const std::filesystem::path& db, const std::string& key) {
+    store::OpenOptions options;
+    options.read_only = true;
+    auto st = store::SqliteStore::open(db, options);
+    ASSERT_TRUE(st.has_value()) << st.error().message;
+    const auto check = (*st)->integrity_check();
+    ASSERT_TRUE(check.has_value());
+    EXPECT_EQ(*check, "ok");
+    const auto k = service::key_from_bytes(key, "key");
+    ASSERT_TRUE(k.has_value());
+    const auto table = (*st)->find_table(*k);
+    ASSERT_TRUE(table.has_value());
+    EXPECT_FALSE(table->has_value());
+    const auto job = (*st)->find_job(*k);
+    ASSERT_TRUE(job.has_value() && job->has_value());
+    EXPECT_EQ((*job)->state, store::JobState::running);
+    EXPECT_EQ((*job)->attempts, 1u);
+}
+
 v1::TableState state_of(Stub& stub, const std::string& key) {
     v1::GetTableInfoRequest req;
     req.set_table_key(key);
@@ -91,6 +112,7 @@ TEST(ServerRestart, KillNineDuringPrecomputeThenRestart) {
         const int status = server.stop(SIGKILL);
         EXPECT_TRUE(WIFSIGNALED(status));
     }
+    expect_interrupted_state(db, key);
     ChildServer server(dir.path(), db, {"--threads", "2"});
     expect_restarted_and_correct(server, sc, key);
 }
@@ -109,6 +131,7 @@ TEST(ServerRestart, SigtermPastTheGracePeriodLeavesTheJobForTheNextStart) {
         EXPECT_NE(server.log().find("restart on the next start"), std::string::npos)
             << server.log();
     }
+    expect_interrupted_state(db, key);
     ChildServer server(dir.path(), db, {"--threads", "2"});
     expect_restarted_and_correct(server, sc, key);
 }
