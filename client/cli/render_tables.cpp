@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include "client/net/cache_client.h"
@@ -10,6 +11,7 @@
 #include "client/net/table_fetch.h"
 #include "client/net/table_spec.h"
 #include "common/bounds/table_compute.h"
+#include "common/util/log.h"
 
 namespace caustics::cli {
 namespace {
@@ -63,6 +65,22 @@ Result<AcquiredTables> fetch(net::CacheClient& client, const net::SceneRequests&
     return out;
 }
 
+// While alive, the embedded service's info lines ("job 1 queued", "table served") stay
+// quiet unless CAUSTICS_LOG asks for them: the worker prints its own notes.
+class QuietService {
+  public:
+    QuietService() : m_old(log::threshold()) {
+        if (std::getenv("CAUSTICS_LOG") == nullptr && m_old < log::Level::warn)
+            log::set_threshold(log::Level::warn);
+    }
+    ~QuietService() { log::set_threshold(m_old); }
+    QuietService(const QuietService&) = delete;
+    QuietService& operator=(const QuietService&) = delete;
+
+  private:
+    log::Level m_old;
+};
+
 }  // namespace
 
 Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequest& request) {
@@ -83,6 +101,7 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequ
         auto client = net::CacheClient::connect(*request.server);
         got = fetch(*client, requests, request, what);
     } else {
+        const QuietService quiet;
         net::EmbeddedOptions options;
         if (request.cache_db)
             options.db_path = *request.cache_db;

@@ -156,6 +156,7 @@ class CacheClient {
     // Returns the target given at construction (for messages).
     const std::string& target() const;
 
+    // Implementation state (stub, options, counters, retry rule; client_impl.h).
     struct Impl;
 
   private:

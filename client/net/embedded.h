@@ -47,6 +47,7 @@ class EmbeddedService {
     // Returns the SQLite file in use.
     const std::filesystem::path& db_path() const;
 
+    // Implementation state (store, core, host; embedded.cpp).
     struct State;
 
   private:
