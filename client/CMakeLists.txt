@@ -22,10 +22,18 @@ target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_V
 # Tables through the cache service: remote (--server) or embedded (client/net).
 target_link_libraries(caustics-render PRIVATE caustics_net_embedded)
 
-# caustics-cache: the cache inspection CLI (CONTRACT.md). Offline it opens the server's
-# DB through caustics_store; the --server backend comes with the gRPC client.
+# The cache-maintenance calls of caustics.v1 (client/net/admin_client.*), on caustics_net's
+# deadline and retry rule; only caustics-cache --server uses them.
+add_library(caustics_net_admin STATIC net/admin_client.cpp)
+target_link_libraries(caustics_net_admin
+  PUBLIC caustics_net
+  PRIVATE caustics_proto gRPC::grpc++ caustics_warnings)
+
+# caustics-cache: the cache inspection CLI (CONTRACT.md). Offline (--db) it opens the
+# server's DB through caustics_store; --server talks caustics.v1 through client/net.
 add_executable(caustics-cache cli/cache_main.cpp cli/cache_commands.cpp cli/cache_admin.cpp
-  cli/cache_db_backend.cpp cli/cache_format.cpp cli/cache_json.cpp)
-target_link_libraries(caustics-cache PRIVATE caustics_store caustics_common
+  cli/cache_db_backend.cpp cli/cache_server_backend.cpp cli/cache_server_meshes.cpp
+  cli/cache_format.cpp cli/cache_json.cpp)
+target_link_libraries(caustics-cache PRIVATE caustics_store caustics_net_admin caustics_common
   nlohmann_json::nlohmann_json caustics_warnings)
 target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")

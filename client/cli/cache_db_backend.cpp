@@ -65,11 +65,4 @@ Result<std::unique_ptr<CacheBackend>> open_db_backend(const std::filesystem::pat
     return std::unique_ptr<CacheBackend>(new DbCacheBackend(std::move(db)));
 }
 
-Result<std::unique_ptr<CacheBackend>> open_server_backend(const std::string& address) {
-    return fail(ErrorCode::invalid_argument,
-                "--server " + address +
-                    ": this build has no gRPC cache client yet; use --db PATH on the "
-                    "server's machine");
-}
-
 } // namespace caustics::cli

@@ -61,3 +61,11 @@ add_test(NAME worker_render
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-server>
           $<TARGET_FILE:caustics-cache> ${CAUSTICS_SHARED_DIR}/scenes/meshes)
 set_tests_properties(worker_render PROPERTIES LABELS integration TIMEOUT 300)
+
+# caustics-cache --server against a caustics-server process on an ephemeral loopback port
+# (its DB filled by caustics-cache-fixture), every command checked against --db.
+add_test(NAME cache_server_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cache_server_cli_test.sh
+          $<TARGET_FILE:caustics-cache> $<TARGET_FILE:caustics-cache-fixture>
+          $<TARGET_FILE:caustics-server> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cache_server_cli PROPERTIES LABELS integration TIMEOUT 600)
