@@ -21,3 +21,11 @@ add_test(NAME fetch_bench_smoke
   COMMAND caustics-fetch-bench ${PROJECT_SOURCE_DIR}/tests/bench/scenes/plane1k_coarse.json
           --clients 4 --threads 2)
 set_tests_properties(fetch_bench_smoke PROPERTIES LABELS "bench;smoke")
+
+# Smoke test of the accuracy-vs-time harness (issue 6): every stage once on a tiny scene;
+# it checks that the harness and its plots work, not timings.
+add_test(NAME accuracy_time_smoke
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_time.py --quick
+          --build ${PROJECT_BINARY_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/perf-smoke
+          --shared ${CAUSTICS_SHARED_DIR})
+set_tests_properties(accuracy_time_smoke PROPERTIES LABELS "bench;smoke")

@@ -47,8 +47,9 @@ def run(cmd, **kw):
 
 
 class Tools:
-    def __init__(self, build, threads):
+    def __init__(self, build, threads, cache_db):
         self.build = Path(build)
+        self.cache_db = cache_db
         self.threads = threads
         self.render_bin = self.build / "client" / "caustics-render"
         self.bench_bin = self.build / "tests" / "bench" / "caustics-bounds-bench"
@@ -60,7 +61,7 @@ class Tools:
     def render(self, scene, out, mode, seed, spp=None, budget=None, gamma=None,
                extra=()):
         cmd = [self.render_bin, scene, "--out", out, "--mode", mode, "--seed", seed,
-               "--threads", self.threads, "-q", *extra]
+               "--threads", self.threads, "--cache-db", self.cache_db, "-q", *extra]
         if spp is not None:
             cmd += ["--spp", spp]
         if budget is not None:
@@ -105,10 +106,13 @@ def attr(attrs, *names, default=float("nan")):
     return default
 
 
-def write_scene(base_scene, work, name, caustics=None, mesh=None, render=None):
-    """Writes a variant of base_scene into work/ with absolute mesh paths."""
+def write_scene(base_scene, work, name, caustics=None, mesh=None, render=None, size=None):
+    """Writes a variant of base_scene into work/ with absolute mesh paths (and, with
+    size = (w, h), another image size)."""
     base = Path(base_scene).resolve()
     doc = json.loads(base.read_text())
+    if size:
+        doc.setdefault("camera", {}).update({"width": size[0], "height": size[1]})
     for obj in doc["objects"]:
         if "mesh" in obj:
             obj["mesh"] = str(Path(mesh).resolve() if mesh else (base.parent / obj["mesh"]).resolve())
@@ -269,6 +273,7 @@ def main():
     parser.add_argument("--budgets", default="2,5,10,30", help="seconds, comma separated")
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--only", default="convergence,gamma,bounds,scaling")
+    parser.add_argument("--size", default=None, help="image size WxH (default: the scene's)")
     parser.add_argument("--quick", action="store_true", help="tiny CI smoke version")
     parser.add_argument("--shared", default=root.parent / "shared")
     args = parser.parse_args()
@@ -276,7 +281,7 @@ def main():
     out = Path(args.out)
     work = Path(args.work) if args.work else out / "work"
     work.mkdir(parents=True, exist_ok=True)
-    tools = Tools(args.build, args.threads)
+    tools = Tools(args.build, args.threads, work / "cache.db")
     only = set(args.only.split(","))
     budgets = [float(b) for b in args.budgets.split(",")]
     seeds = list(range(1, args.seeds + 1))
@@ -286,10 +291,11 @@ def main():
               "min_box": [1e-5, 1e-4, 1e-3, 1e-2], "grid_resolution": [128, 256, 512, 1024]}
     meshes_dir = Path(args.shared) / "scenes" / "meshes"
     meshes = [meshes_dir / f"{m}.obj" for m in ("plane_low", "plane", "plane1k", "plane7k")]
-    scene = Path(args.scene)
+    size = tuple(int(v) for v in args.size.split("x")) if args.size else None
+    scene = write_scene(args.scene, work, "base", size=size)
     if args.quick:  # the smoke test: every stage once, tiny budgets
         scene = write_scene(scene, work, "quick", caustics={"grid_resolution": 64},
-                            render={"spp": 1})
+                            render={"spp": 1}, size=(48, 27), mesh=meshes[0])
         args.ref_seconds, budgets, seeds, spp, samples = 2, [0.5], [1], 1, 500
         gammas, sweeps = [100], {"alpha": [2.0]}
         meshes = meshes[:1]
@@ -317,6 +323,10 @@ def main():
                   scaling(tools, scene, work, meshes + ([] if args.quick else [finer]), spp, samples))
     from accuracy_plots import plot_all  # matplotlib only when the data exist
     plot_all(out)
+    missing = [f"{stage}.png" for stage in ("convergence", "gamma", "bounds", "scaling")
+               if stage in only and not (out / f"{stage}.png").exists()]
+    if missing:
+        sys.exit(f"accuracy_time.py: plots missing: {', '.join(missing)}")
     print(f"wrote CSV and PNG files to {out}")
 
 
