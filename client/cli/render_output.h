@@ -9,7 +9,8 @@
 //   comma-separated; empty in lighttrace mode), tile ("I/N"), image (camera |
 //   irradiance-map), receiver (irradiance maps: the receiver index);
 //   numbers: spp (passes done), gamma (the gamma rule's value; 0 in lighttrace and
-//   enumerate mode), render_seconds, precompute_seconds, time_budget (0: none),
+//   enumerate mode), render_seconds, precompute_seconds (wall time to get the tables:
+//   computed, or fetched from the cache; 0 in lighttrace mode), time_budget (0: none),
 //   tile_index, tile_count, tile_first_row, tile_last_row (rows [first, last) rendered,
 //   the rest is 0), photons_per_pass (per light; lighttrace only, else 0).
 #pragma once

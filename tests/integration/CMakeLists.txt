@@ -69,3 +69,11 @@ add_test(NAME cache_server_cli
           $<TARGET_FILE:caustics-cache> $<TARGET_FILE:caustics-cache-fixture>
           $<TARGET_FILE:caustics-server> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cache_server_cli PROPERTIES LABELS integration TIMEOUT 600)
+
+# caustics-render on a tiny scene in every mode, EXR attributes read back with
+# caustics-imgdiff, tiles, irradiance maps, broken inputs (exit codes, messages, no output).
+add_test(NAME render_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-imgdiff>
+          ${CAUSTICS_SHARED_DIR}/scenes/meshes)
+set_tests_properties(render_cli PROPERTIES LABELS integration TIMEOUT 300)
