@@ -178,7 +178,8 @@ def errors(tools, out, ref):
     full = tools.relmse(out, ref)
     caustic = tools.relmse(out, ref, layer="caustic")
     return {"relmse": full[0], "relmse_trimmed": full[1],
-            "relmse_caustic": caustic[0], "relmse_caustic_trimmed": caustic[1]}
+            "relmse_caustic": caustic[0], "relmse_caustic_trimmed": caustic[1],
+            "reference_noise": full[6]}
 
 
 def convergence(tools, scene, ref, work, budgets, seeds):
@@ -274,6 +275,7 @@ def main():
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--only", default="convergence,gamma,bounds,scaling")
     parser.add_argument("--size", default=None, help="image size WxH (default: the scene's)")
+    parser.add_argument("--mesh", default=None, help="replace the scene's specular mesh")
     parser.add_argument("--quick", action="store_true", help="tiny CI smoke version")
     parser.add_argument("--shared", default=root.parent / "shared")
     args = parser.parse_args()
@@ -292,7 +294,7 @@ def main():
     meshes_dir = Path(args.shared) / "scenes" / "meshes"
     meshes = [meshes_dir / f"{m}.obj" for m in ("plane_low", "plane", "plane1k", "plane7k")]
     size = tuple(int(v) for v in args.size.split("x")) if args.size else None
-    scene = write_scene(args.scene, work, "base", size=size)
+    scene = write_scene(args.scene, work, "base", size=size, mesh=args.mesh)
     if args.quick:  # the smoke test: every stage once, tiny budgets
         scene = write_scene(scene, work, "quick", caustics={"grid_resolution": 64},
                             render={"spp": 1}, size=(48, 27), mesh=meshes[0])

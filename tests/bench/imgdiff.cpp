@@ -5,8 +5,13 @@
 // relMSE = mean over pixels and channels of (t - r)^2 / (r^2 + eps), eps = 1e-2 (the
 // usual rendering metric; eps keeps dark pixels from dominating). relmse_trimmed drops the
 // largest `--trim` fraction of the per-value terms first (default 1e-3: outlier rejection,
-// reported beside the full value, never instead of it).
+// reported beside the full value, never instead of it). ref_noise: when REF.exr has a
+// "variance" layer (the renderer's variance of its mean, RGB), the mean of
+// var_r / (r^2 + eps): the part of relMSE that is the reference's own noise, since
+// E[(t - r)^2] = (t - E r)^2 + var_r for an independent reference (nan without the layer
+// or with --layer).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -20,7 +25,7 @@ using caustics::image::Image;
 
 constexpr const char* k_usage = R"(usage: caustics-imgdiff TEST.exr REF.exr [options]
 
-Prints relmse,relmse_trimmed,mse,mean_test,mean_ref,values (CSV, no header).
+Prints relmse,relmse_trimmed,mse,mean_test,mean_ref,values,ref_noise (CSV, no header).
 
   --layer NAME    compare the AOV layer NAME (e.g. caustic) instead of RGB
   --trim F        fraction of largest relMSE terms dropped for relmse_trimmed (1e-3)
@@ -90,11 +95,15 @@ int main(int argc, char** argv) {
     if (!t || !r) return fail("layer '" + layer + "' missing in one of the files");
     if (t->width != r->width || t->height != r->height)
         return fail("image sizes differ");
+    const Image* ref_var = layer.empty() ? pick(*ref, "variance") : nullptr;
+    if (ref_var && ref_var->rgb.size() != r->rgb.size()) ref_var = nullptr;
+    double ref_noise = ref_var ? 0.0 : std::nan("");
     std::vector<double> terms(t->rgb.size());
     double mse = 0, mean_t = 0, mean_r = 0;
     for (std::size_t k = 0; k < terms.size(); ++k) {
         const double a = t->rgb[k], b = r->rgb[k], d = a - b;
         terms[k] = d * d / (b * b + eps);
+        if (ref_var) ref_noise += ref_var->rgb[k] / (b * b + eps);
         mse += d * d;
         mean_t += a;
         mean_r += b;
@@ -106,9 +115,9 @@ int main(int argc, char** argv) {
     const auto kept = terms.size() - static_cast<std::size_t>(trim * n);
     double trimmed = 0;
     for (std::size_t k = 0; k < kept; ++k) trimmed += terms[k];
-    if (header) std::printf("relmse,relmse_trimmed,mse,mean_test,mean_ref,values\n");
-    std::printf("%.6g,%.6g,%.6g,%.6g,%.6g,%zu\n", relmse / n,
+    if (header) std::printf("relmse,relmse_trimmed,mse,mean_test,mean_ref,values,ref_noise\n");
+    std::printf("%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.6g\n", relmse / n,
                 kept ? trimmed / static_cast<double>(kept) : 0.0, mse / n, mean_t / n,
-                mean_r / n, terms.size());
+                mean_r / n, terms.size(), ref_noise / n);
     return 0;
 }
