@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "common/bounds/table_compute.h"
 
+#include <atomic>
 #include <chrono>
 #include <string>
 
@@ -78,6 +79,7 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
                               " light " + std::to_string(spec.light) + " receiver " +
                               std::to_string(spec.receiver);
     ProgressBar bar(label, items.size(), options.progress);
+    std::atomic<std::size_t> triangles_done{0};
     parallel_for(items.size(), workers, [&](std::size_t k, int w) {
         const auto t0 = std::chrono::steady_clock::now();
         const Item& item = items[k];
@@ -98,6 +100,8 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
                       item.tuple, c.bound);
         ws.busy += seconds_since(t0);
         bar.advance();
+        if (options.on_progress)
+            options.on_progress(triangles_done.fetch_add(1) + 1, items.size());
     });
     bar.finish();
     TableReport local;

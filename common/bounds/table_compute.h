@@ -3,6 +3,8 @@
 // in parallel over triangles.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,9 @@ struct ComputeOptions {
     int threads = 0;        // 0: all cores
     bool progress = true;   // progress bar on a terminal (stderr)
     bool max_only = false;  // the reference's one-path splat (measurements only)
+    // Called after each triangle with (triangles done, total), from the worker threads
+    // (concurrently: it must be thread-safe; `done` values may arrive out of order).
+    std::function<void(std::size_t done, std::size_t total)> on_progress;
 };
 
 // What computing one table cost and produced.

@@ -21,15 +21,6 @@ double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
-// Sets options.on_progress when bounds::ComputeOptions has that hook (a
-// std::function<void(std::size_t done, std::size_t total)> called as triangles finish);
-// without it a job reports 0 done until it completes.
-template <typename Options, typename Fn>
-void attach_progress_hook(Options& options, Fn fn) {
-    if constexpr (requires { options.on_progress = fn; })
-        options.on_progress = fn;
-}
-
 }  // namespace
 
 struct Scheduler::Job {
@@ -275,11 +266,12 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     options.threads = m_options.threads;
     options.progress = false;
     Job* raw = job.get();
-    attach_progress_hook(options, [raw](std::size_t done, std::size_t) {
+    // Triangles done, kept monotone (the hook runs on the bounder's worker threads).
+    options.on_progress = [raw](std::size_t done, std::size_t) {
         std::uint64_t seen = raw->done.load(std::memory_order_relaxed);
         while (done > seen && !raw->done.compare_exchange_weak(seen, done)) {
         }
-    });
+    };
     std::optional<table::Table> table;
     bounds::TableReport report;
     try {
