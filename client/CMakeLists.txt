@@ -3,9 +3,16 @@
 add_subdirectory(image)
 add_subdirectory(render)
 add_subdirectory(net)
+
+# The flag loop and usage-error reporting shared by the three tools (cli/cli_args.h).
+add_library(caustics_cli_args STATIC cli/cli_args.cpp)
+target_include_directories(caustics_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(caustics_cli_args PRIVATE caustics_warnings)
+
 add_executable(caustics-bounds cli/bounds_main.cpp cli/scene_summary.cpp
   cli/bounds_report.cpp)
-target_link_libraries(caustics-bounds PRIVATE caustics_common caustics_warnings)
+target_link_libraries(caustics-bounds PRIVATE caustics_cli_args caustics_common
+  caustics_warnings)
 target_compile_definitions(caustics-bounds PRIVATE
   CAUSTICS_VERSION="${PROJECT_VERSION}")
 
@@ -16,8 +23,8 @@ target_sources(caustics_render PRIVATE render/light_tracer.cpp render/renderer.c
 # caustics-render: the render worker (CONTRACT.md). Tables come from render_tables.cpp.
 add_executable(caustics-render cli/render_main.cpp cli/render_options.cpp
   cli/render_output.cpp cli/render_tables.cpp cli/scene_summary.cpp)
-target_link_libraries(caustics-render PRIVATE caustics_render caustics_image
-  caustics_common caustics_warnings)
+target_link_libraries(caustics-render PRIVATE caustics_cli_args caustics_render
+  caustics_image caustics_common caustics_warnings)
 target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")
 # Tables through the cache service: remote (--server) or embedded (client/net).
 target_link_libraries(caustics-render PRIVATE caustics_net_embedded)
@@ -34,6 +41,6 @@ target_link_libraries(caustics_net_admin
 add_executable(caustics-cache cli/cache_main.cpp cli/cache_commands.cpp cli/cache_admin.cpp
   cli/cache_db_backend.cpp cli/cache_server_backend.cpp cli/cache_server_meshes.cpp
   cli/cache_format.cpp cli/cache_json.cpp)
-target_link_libraries(caustics-cache PRIVATE caustics_store caustics_net_admin caustics_common
-  nlohmann_json::nlohmann_json caustics_warnings)
+target_link_libraries(caustics-cache PRIVATE caustics_cli_args caustics_store
+  caustics_net_admin caustics_common nlohmann_json::nlohmann_json caustics_warnings)
 target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // caustics-bounds: loads a scene and computes its bound tables in-process (CONTRACT.md).
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -13,6 +12,7 @@
 #include <unistd.h>
 
 #include "client/cli/bounds_report.h"
+#include "client/cli/cli_args.h"
 #include "client/cli/scene_summary.h"
 #include "common/bounds/table_compute.h"
 #include "common/scene/scene.h"
@@ -57,40 +57,16 @@ struct Options {
     bool quiet = false;
 };
 
-[[noreturn]] void usage_error(const std::string& message) {
-    std::fprintf(stderr, "caustics-bounds: %s\n(see caustics-bounds --help)\n",
-                 message.c_str());
-    std::exit(2);
-}
-
-int parse_positive_int(std::string_view flag, const char* text) {
-    char* end = nullptr;
-    const long value = std::strtol(text, &end, 10);
-    if (end == text || *end != '\0' || value < 1 || value > 4096)
-        usage_error(std::string(flag) + " expects an integer in [1, 4096], got '" + text +
-                    "'");
-    return static_cast<int>(value);
-}
-
 Options parse_options(int argc, char** argv) {
     Options options;
-    for (int k = 1; k < argc; ++k) {
-        const std::string_view arg = argv[k];
-        auto value = [&](std::string_view flag) -> const char* {
-            if (k + 1 >= argc)
-                usage_error(std::string(flag) + " needs a value");
-            return argv[++k];
-        };
-        if (arg == "-h" || arg == "--help") {
-            std::fputs(k_usage, stdout);
-            std::exit(0);
-        } else if (arg == "--version") {
-            std::printf("caustics-bounds %s\n", CAUSTICS_VERSION);
-            std::exit(0);
-        } else if (arg == "--csv") {
-            options.csv_path = value(arg);
+    caustics::cli::ArgReader args("caustics-bounds", k_usage, CAUSTICS_VERSION, argc, argv);
+    while (args.next()) {
+        args.answer_help_or_version();
+        const std::string_view arg = args.arg();
+        if (arg == "--csv") {
+            options.csv_path = args.value();
         } else if (arg == "--threads") {
-            options.threads = parse_positive_int(arg, value(arg));
+            options.threads = static_cast<int>(args.integer(1, 4096));
         } else if (arg == "--stats") {
             options.stats = true;
         } else if (arg == "--analyze") {
@@ -101,19 +77,14 @@ Options parse_options(int argc, char** argv) {
             options.max_only = true;
         } else if (arg == "-q" || arg == "--quiet") {
             options.quiet = true;
-        } else if (arg.starts_with("-")) {
-            usage_error("unknown option '" + std::string(arg) + "'");
-        } else if (options.scene_path.empty()) {
-            options.scene_path = arg;
         } else {
-            usage_error("more than one scene given ('" + options.scene_path + "' and '" +
-                        std::string(arg) + "')");
+            args.take_scene(options.scene_path);
         }
     }
     if (options.scene_path.empty())
-        usage_error("no scene given");
+        args.usage_error("no scene given");
     if (!options.analyze && !options.csv_path)
-        usage_error("--csv OUT.csv is required (or --analyze)");
+        args.usage_error("--csv OUT.csv is required (or --analyze)");
     return options;
 }
 

@@ -2,7 +2,6 @@
 // caustics-cache: inspects and maintains the precompute cache, offline on its DB file or
 // against a live server (CONTRACT.md).
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -11,6 +10,7 @@
 #include "client/cli/cache_backend.h"
 #include "client/cli/cache_commands.h"
 #include "client/cli/cache_format.h"
+#include "client/cli/cli_args.h"
 
 namespace {
 
@@ -47,11 +47,6 @@ Exit status: 0 on success; 1 on an error (unreadable store, unknown key, a table
 fails verify); 2 on a usage error.
 )";
 
-[[noreturn]] void usage_error(const std::string& message) {
-    std::fprintf(stderr, "caustics-cache: %s\n(see caustics-cache --help)\n", message.c_str());
-    std::exit(2);
-}
-
 struct Options {
     std::optional<std::string> server;
     std::optional<std::string> db;
@@ -61,51 +56,42 @@ struct Options {
 
 Options parse_options(int argc, char** argv) {
     Options o;
-    for (int k = 1; k < argc; ++k) {
-        const std::string_view arg = argv[k];
-        auto value = [&](std::string_view flag) -> std::string {
-            if (k + 1 >= argc)
-                usage_error(std::string(flag) + " needs a value");
-            return argv[++k];
-        };
-        if (arg == "-h" || arg == "--help") {
-            std::fputs(k_usage, stdout);
-            std::exit(0);
-        } else if (arg == "--version") {
-            std::printf("caustics-cache %s\n", CAUSTICS_VERSION);
-            std::exit(0);
-        } else if (arg == "--server") {
-            o.server = value(arg);
+    caustics::cli::ArgReader args("caustics-cache", k_usage, CAUSTICS_VERSION, argc, argv);
+    while (args.next()) {
+        args.answer_help_or_version();
+        const std::string_view arg = args.arg();
+        if (arg == "--server") {
+            o.server = args.value();
         } else if (arg == "--db") {
-            o.db = value(arg);
+            o.db = args.value();
         } else if (arg == "--json") {
             o.command.json = true;
         } else if (arg == "--dry-run") {
             o.command.dry_run = true;
         } else if (arg == "--older-than") {
-            o.older_than_text = value(arg);
+            o.older_than_text = args.value();
         } else if (arg == "--csv") {
-            o.command.csv = value(arg);
-        } else if (arg.starts_with("-")) {
-            usage_error("unknown option '" + std::string(arg) + "'");
-        } else if (o.command.name.empty()) {
-            o.command.name = arg;
+            o.command.csv = args.value();
         } else {
-            o.command.args.emplace_back(arg);
+            args.reject_unknown_option();
+            if (o.command.name.empty())
+                o.command.name = arg;
+            else
+                o.command.args.emplace_back(arg);
         }
     }
     if (o.server.has_value() == o.db.has_value())
-        usage_error("give exactly one of --server HOST:PORT and --db PATH");
+        args.usage_error("give exactly one of --server HOST:PORT and --db PATH");
     auto& c = o.command;
     if (c.name.empty())
-        usage_error("no command given (ls, show, stats, verify, evict, export)");
+        args.usage_error("no command given (ls, show, stats, verify, evict, export)");
     auto max_args = [&](std::size_t n) {
         if (c.args.size() > n)
-            usage_error(c.name + ": unexpected argument '" + c.args[n] + "'");
+            args.usage_error(c.name + ": unexpected argument '" + c.args[n] + "'");
     };
     auto need_key = [&] {
         if (c.args.empty())
-            usage_error(c.name + " needs a KEY");
+            args.usage_error(c.name + " needs a KEY");
         max_args(1);
     };
     if (c.name == "ls" || c.name == "stats") {
@@ -119,31 +105,31 @@ Options parse_options(int argc, char** argv) {
             max_args(0);
             c.older_than = caustics::cli::parse_duration(*o.older_than_text);
             if (!c.older_than)
-                usage_error("--older-than expects a duration like 30d, 12h, 90m, 45s, 2w "
-                            "or 1d12h, got '" + *o.older_than_text + "'");
+                args.usage_error("--older-than expects a duration like 30d, 12h, 90m, 45s, "
+                                 "2w or 1d12h, got '" + *o.older_than_text + "'");
         } else {
             if (c.args.empty())
-                usage_error("evict needs a KEY or --older-than DURATION");
+                args.usage_error("evict needs a KEY or --older-than DURATION");
             need_key();
             if (c.json)
-                usage_error("--json applies to evict --older-than, not to evict KEY");
+                args.usage_error("--json applies to evict --older-than, not to evict KEY");
         }
     } else if (c.name == "export") {
         need_key();
         if (!c.csv)
-            usage_error("export needs --csv OUT.csv");
+            args.usage_error("export needs --csv OUT.csv");
         if (c.json)
-            usage_error("--json does not apply to export");
+            args.usage_error("--json does not apply to export");
     } else {
-        usage_error("unknown command '" + c.name +
-                    "' (ls, show, stats, verify, evict, export)");
+        args.usage_error("unknown command '" + c.name +
+                         "' (ls, show, stats, verify, evict, export)");
     }
     if (c.dry_run && c.name != "evict")
-        usage_error("--dry-run only applies to evict");
+        args.usage_error("--dry-run only applies to evict");
     if (o.older_than_text && c.name != "evict")
-        usage_error("--older-than only applies to evict");
+        args.usage_error("--older-than only applies to evict");
     if (c.csv && c.name != "export")
-        usage_error("--csv only applies to export");
+        args.usage_error("--csv only applies to export");
     return o;
 }
 

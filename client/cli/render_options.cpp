@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/cli/render_options.h"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <optional>
 #include <string_view>
+
+#include "client/cli/cli_args.h"
 
 namespace caustics::cli {
 namespace {
@@ -66,57 +66,20 @@ Exit status: 0 on success, 1 on bad input or a failed render (the message names 
 file, field or flag; no output file is left behind), 2 on a usage error.
 )";
 
-[[noreturn]] void usage_error(const std::string& message) {
-    std::fprintf(stderr, "caustics-render: %s\n(see caustics-render --help)\n",
-                 message.c_str());
-    std::exit(2);
-}
-
-long long parse_int(std::string_view flag, const char* text, long long lo, long long hi) {
-    char* end = nullptr;
-    errno = 0;
-    const long long value = std::strtoll(text, &end, 10);
-    if (end == text || *end != '\0' || errno == ERANGE || value < lo || value > hi)
-        usage_error(std::string(flag) + " expects an integer in [" + std::to_string(lo) +
-                    ", " + std::to_string(hi) + "], got '" + text + "'");
-    return value;
-}
-
-std::uint64_t parse_u64(std::string_view flag, const char* text) {
-    char* end = nullptr;
-    errno = 0;
-    const unsigned long long value = std::strtoull(text, &end, 10);
-    if (end == text || *end != '\0' || errno == ERANGE || text[0] == '-')
-        usage_error(std::string(flag) + " expects a non-negative integer, got '" + text +
-                    "'");
-    return value;
-}
-
-double parse_double(std::string_view flag, const char* text, bool allow_zero) {
-    char* end = nullptr;
-    const double value = std::strtod(text, &end);
-    if (end == text || *end != '\0' || !std::isfinite(value) || value < 0.0 ||
-        (!allow_zero && value == 0.0))
-        usage_error(std::string(flag) + " expects a " +
-                    (allow_zero ? "non-negative" : "positive") + " number, got '" + text +
-                    "'");
-    return value;
-}
-
-render::TileSpec parse_tile(const char* text) {
-    const std::string_view s = text;
+// Returns the tile spelled "I/N" (decimal digits only, 0 <= I < N, at most 9 digits
+// each), or nullopt.
+std::optional<render::TileSpec> parse_tile(std::string_view s) {
     const auto slash = s.find('/');
-    const std::string bad = std::string("--tile expects I/N with 0 <= I < N, got '") + text + "'";
     if (slash == std::string_view::npos || slash == 0 || slash + 1 == s.size())
-        usage_error(bad);
+        return std::nullopt;
     const std::string i(s.substr(0, slash)), n(s.substr(slash + 1));
     for (char c : i + n)
         if (c < '0' || c > '9')
-            usage_error(bad);
+            return std::nullopt;
     const long long index = std::strtoll(i.c_str(), nullptr, 10);
     const long long count = std::strtoll(n.c_str(), nullptr, 10);
     if (i.size() > 9 || n.size() > 9 || count < 1 || index >= count)
-        usage_error(bad);
+        return std::nullopt;
     return render::TileSpec{static_cast<int>(index), static_cast<int>(count)};
 }
 
@@ -142,104 +105,79 @@ const char* gamma_mode_name(table::GammaChoice::Mode mode) {
 
 RenderOptions parse_render_options(int argc, char** argv) {
     RenderOptions o;
-    for (int k = 1; k < argc; ++k) {
-        const std::string_view arg = argv[k];
-        auto value = [&](std::string_view flag) -> const char* {
-            if (k + 1 >= argc)
-                usage_error(std::string(flag) + " needs a value");
-            return argv[++k];
-        };
-        if (arg == "-h" || arg == "--help") {
-            std::fputs(k_usage, stdout);
-            std::exit(0);
-        } else if (arg == "--version") {
-            std::printf("caustics-render %s\n", CAUSTICS_VERSION);
-            std::exit(0);
-        } else if (arg == "--out") {
-            o.out_path = value(arg);
+    ArgReader args("caustics-render", k_usage, CAUSTICS_VERSION, argc, argv);
+    while (args.next()) {
+        args.answer_help_or_version();
+        const std::string_view arg = args.arg();
+        if (arg == "--out") {
+            o.out_path = args.value();
         } else if (arg == "--server") {
-            o.server = value(arg);
+            o.server = args.value();
         } else if (arg == "--require-server") {
             o.require_server = true;
         } else if (arg == "--cache-db") {
-            o.cache_db = value(arg);
+            o.cache_db = args.value();
         } else if (arg == "--spp") {
-            o.spp = static_cast<int>(parse_int(arg, value(arg), 1, 1 << 24));
+            o.spp = static_cast<int>(args.integer(1, 1 << 24));
         } else if (arg == "--time-budget") {
-            o.time_budget = parse_double(arg, value(arg), false);
+            o.time_budget = args.number(NumberSign::positive);
         } else if (arg == "--gamma") {
-            o.gamma = parse_double(arg, value(arg), true);
+            o.gamma = args.number(NumberSign::non_negative);
         } else if (arg == "--gamma-mode") {
-            const std::string_view m = value(arg);
-            if (m == "fixed")
-                o.gamma_mode = table::GammaChoice::fixed;
-            else if (m == "expected-samples")
-                o.gamma_mode = table::GammaChoice::expected_samples;
-            else if (m == "variance-target")
-                o.gamma_mode = table::GammaChoice::variance_target;
-            else
-                usage_error("--gamma-mode expects fixed, expected-samples or "
-                            "variance-target, got '" + std::string(m) + "'");
+            constexpr table::GammaChoice::Mode modes[] = {table::GammaChoice::fixed,
+                                                          table::GammaChoice::expected_samples,
+                                                          table::GammaChoice::variance_target};
+            o.gamma_mode = modes[args.choice({"fixed", "expected-samples", "variance-target"})];
         } else if (arg == "--mode") {
-            const std::string_view m = value(arg);
-            if (m == "bounded")
-                o.mode = render::RenderMode::bounded;
-            else if (m == "enumerate")
-                o.mode = render::RenderMode::enumerate;
-            else if (m == "lighttrace")
-                o.mode = render::RenderMode::lighttrace;
-            else
-                usage_error("--mode expects bounded, enumerate or lighttrace, got '" +
-                            std::string(m) + "'");
+            constexpr render::RenderMode modes[] = {render::RenderMode::bounded,
+                                                    render::RenderMode::enumerate,
+                                                    render::RenderMode::lighttrace};
+            o.mode = modes[args.choice({"bounded", "enumerate", "lighttrace"})];
         } else if (arg == "--seed") {
-            o.seed = parse_u64(arg, value(arg));
+            o.seed = args.unsigned_integer();
         } else if (arg == "--threads") {
-            o.threads = static_cast<int>(parse_int(arg, value(arg), 1, 4096));
+            o.threads = static_cast<int>(args.integer(1, 4096));
         } else if (arg == "--tile") {
-            o.tile = parse_tile(value(arg));
+            const char* text = args.value();
+            const auto tile = parse_tile(text);
+            if (!tile)
+                args.usage_error(std::string("--tile expects I/N with 0 <= I < N, got '") +
+                                 text + "'");
+            o.tile = *tile;
             o.tiled = true;
         } else if (arg == "--irradiance-map") {
             o.irradiance_map = true;
         } else if (arg == "--preview") {
-            o.preview_path = value(arg);
+            o.preview_path = args.value();
         } else if (arg == "--exposure") {
-            char* end = nullptr;
-            const char* text = value(arg);
-            o.exposure = std::strtod(text, &end);
-            if (end == text || *end != '\0' || !std::isfinite(o.exposure))
-                usage_error(std::string("--exposure expects a number, got '") + text + "'");
+            o.exposure = args.number(NumberSign::any);
         } else if (arg == "--photons") {
             o.photons = static_cast<std::uint64_t>(
-                parse_int(arg, value(arg), 1, std::numeric_limits<long long>::max()));
+                args.integer(1, std::numeric_limits<long long>::max()));
         } else if (arg == "--max-specular-depth") {
-            o.max_specular_depth = static_cast<int>(parse_int(arg, value(arg), 0, 1000));
+            o.max_specular_depth = static_cast<int>(args.integer(0, 1000));
         } else if (arg == "--stats") {
             o.stats = true;
         } else if (arg == "-q" || arg == "--quiet") {
             o.quiet = true;
-        } else if (arg.starts_with("-")) {
-            usage_error("unknown option '" + std::string(arg) + "'");
-        } else if (o.scene_path.empty()) {
-            o.scene_path = arg;
         } else {
-            usage_error("more than one scene given ('" + o.scene_path + "' and '" +
-                        std::string(arg) + "')");
+            args.take_scene(o.scene_path);
         }
     }
     if (o.scene_path.empty())
-        usage_error("no scene given");
+        args.usage_error("no scene given");
     if (o.out_path.empty())
-        usage_error("--out OUT.exr is required");
+        args.usage_error("--out OUT.exr is required");
     if (o.out_path.size() < 5 || o.out_path.substr(o.out_path.size() - 4) != ".exr")
-        usage_error("--out must name a .exr file, got '" + o.out_path + "'");
+        args.usage_error("--out must name a .exr file, got '" + o.out_path + "'");
     if (o.gamma_mode != table::GammaChoice::fixed && !o.gamma)
-        usage_error(std::string("--gamma-mode ") + gamma_mode_name(o.gamma_mode) +
-                    " needs --gamma (the expected tuples per lookup or the variance "
-                    "target)");
+        args.usage_error(std::string("--gamma-mode ") + gamma_mode_name(o.gamma_mode) +
+                         " needs --gamma (the expected tuples per lookup or the variance "
+                         "target)");
     if (o.gamma && o.gamma_mode == table::GammaChoice::fixed && *o.gamma == 0.0)
-        usage_error("--gamma must be > 0 in fixed mode");
+        args.usage_error("--gamma must be > 0 in fixed mode");
     if (o.preview_path && o.irradiance_map)
-        usage_error("--preview is for camera images, not --irradiance-map");
+        args.usage_error("--preview is for camera images, not --irradiance-map");
     return o;
 }
 
