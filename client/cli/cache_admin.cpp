@@ -14,11 +14,6 @@
 namespace caustics::cli {
 namespace {
 
-int report(std::ostream& err, const Error& error) {
-    err << "caustics-cache: error: " << error.message << '\n';
-    return 1;
-}
-
 std::string plural(std::size_t n, const char* one, const char* many) {
     return std::to_string(n) + " " + (n == 1 ? one : many);
 }
@@ -63,12 +58,12 @@ int run_verify(CacheBackend& backend, const CacheCommand& command, std::ostream&
     if (!command.args.empty()) {
         auto key = resolve_key(backend, command.args[0]);
         if (!key)
-            return report(err, key.error());
+            return report_error(err, key.error());
         keys.push_back(*key);
     } else {
         auto rows = backend.list_tables();
         if (!rows)
-            return report(err, rows.error());
+            return report_error(err, rows.error());
         for (const auto& row : *rows)
             keys.push_back(row.key);
     }
@@ -77,7 +72,7 @@ int run_verify(CacheBackend& backend, const CacheCommand& command, std::ostream&
     for (const auto& key : keys) {
         auto result = backend.verify(key);
         if (!result)
-            return report(err, result.error());
+            return report_error(err, result.error());
         const bool ok = result->status == store::VerifyStatus::ok;
         bad += ok ? 0 : 1;
         if (command.json) {
@@ -108,25 +103,21 @@ int run_evict(CacheBackend& backend, const CacheCommand& command, std::ostream& 
     const std::int64_t now = unix_now();
     const char* verb = command.dry_run ? "would evict" : "evicted";
     if (!command.older_than) {
-        auto key = resolve_key(backend, command.args.at(0));
-        if (!key)
-            return report(err, key.error());
-        auto row = backend.find_table(*key);
-        if (!row)
-            return report(err, row.error());
-        auto removed = backend.evict(*key, command.dry_run);
+        auto found = find_keyed_row(backend, command.args.at(0));
+        if (!found)
+            return report_error(err, found.error());
+        auto removed = backend.evict(found->key, command.dry_run);
         if (!removed)
-            return report(err, removed.error());
-        if (!*removed || !*row)
-            return report(err, Error{ErrorCode::not_found,
-                                     "no table " + store::key_to_hex(*key)});
-        out << verb << " table " << store::key_to_hex(*key) << " (" << describe_row(**row, now)
-            << ")\n";
+            return report_error(err, removed.error());
+        if (!*removed || !found->row)
+            return report_error(err, no_table_error(found->key));
+        out << verb << " table " << store::key_to_hex(found->key) << " ("
+            << describe_row(*found->row, now) << ")\n";
         return 0;
     }
     auto evicted = backend.evict_older_than(*command.older_than, command.dry_run);
     if (!evicted)
-        return report(err, evicted.error());
+        return report_error(err, evicted.error());
     if (command.json) {
         Json j;
         j["dry_run"] = command.dry_run;
@@ -156,17 +147,17 @@ int run_export(CacheBackend& backend, const CacheCommand& command, std::ostream&
                std::ostream& err) {
     auto key = resolve_key(backend, command.args.at(0));
     if (!key)
-        return report(err, key.error());
+        return report_error(err, key.error());
     auto table = backend.fetch_table(*key);
     if (!table)
-        return report(err, table.error());
+        return report_error(err, table.error());
     if (!*table)
-        return report(err, Error{ErrorCode::not_found,
+        return report_error(err, Error{ErrorCode::not_found,
                                  "no usable table " + store::key_to_hex(*key) +
                                      " (absent, or it failed its checks: see verify)"});
     auto written = write_csv_file(*command.csv, **table);
     if (!written)
-        return report(err, written.error());
+        return report_error(err, written.error());
     out << "wrote " << (*table)->entry_count() << " entries of table "
         << store::key_to_hex(*key) << " to " << *command.csv << '\n';
     return 0;

@@ -12,11 +12,6 @@
 namespace caustics::cli {
 namespace {
 
-int report(std::ostream& err, const Error& error) {
-    err << "caustics-cache: error: " << error.message << '\n';
-    return 1;
-}
-
 std::string padded(std::string text, std::size_t width, bool right = true) {
     if (text.size() >= width)
         return text;
@@ -76,14 +71,30 @@ Result<table::TableKey> resolve_key(CacheBackend& backend, std::string_view text
     return matches.front();
 }
 
+Result<KeyedRow> find_keyed_row(CacheBackend& backend, std::string_view text) {
+    KeyedRow out;
+    CAUSTICS_TRY_ASSIGN(out.key, resolve_key(backend, text));
+    CAUSTICS_TRY_ASSIGN(out.row, backend.find_table(out.key));
+    return out;
+}
+
+Error no_table_error(const table::TableKey& key) {
+    return Error{ErrorCode::not_found, "no table " + store::key_to_hex(key)};
+}
+
+int report_error(std::ostream& err, const Error& error) {
+    err << "caustics-cache: error: " << error.message << '\n';
+    return 1;
+}
+
 int run_ls(CacheBackend& backend, const CacheCommand& command, std::ostream& out,
            std::ostream& err) {
     auto tables = backend.list_tables();
     if (!tables)
-        return report(err, tables.error());
+        return report_error(err, tables.error());
     auto meshes = backend.list_meshes();
     if (!meshes)
-        return report(err, meshes.error());
+        return report_error(err, meshes.error());
     const std::int64_t now = unix_now();
     // Group by mesh hash: a table of several meshes (two-bounce) appears under each.
     std::map<scene::MeshHash, std::vector<const store::TableRecord*>> by_mesh;
@@ -107,16 +118,9 @@ int run_ls(CacheBackend& backend, const CacheCommand& command, std::ostream& out
         Json j;
         j["meshes"] = Json::array();
         for (const auto& [hash, list] : by_mesh) {
-            Json m;
-            m["hash"] = hash.to_hex();
             const auto it = stored.find(hash);
-            m["stored"] = it != stored.end();
-            m["triangles"] = it != stored.end() ? Json(it->second->triangles) : Json(nullptr);
-            m["bytes"] = it != stored.end() ? Json(it->second->bytes) : Json(nullptr);
-            m["tables"] = Json::array();
-            for (const auto* t : list)
-                m["tables"].push_back(store::key_to_hex(t->key));
-            j["meshes"].push_back(std::move(m));
+            j["meshes"].push_back(
+                listed_mesh_json(hash, it != stored.end() ? it->second : nullptr, list));
         }
         j["tables"] = Json::array();
         for (const auto& t : *tables)
@@ -156,15 +160,12 @@ int run_ls(CacheBackend& backend, const CacheCommand& command, std::ostream& out
 
 int run_show(CacheBackend& backend, const CacheCommand& command, std::ostream& out,
              std::ostream& err) {
-    auto key = resolve_key(backend, command.args.at(0));
-    if (!key)
-        return report(err, key.error());
-    auto row = backend.find_table(*key);
-    if (!row)
-        return report(err, row.error());
-    if (!*row)
-        return report(err, Error{ErrorCode::not_found, "no table " + store::key_to_hex(*key)});
-    const store::TableRecord& t = **row;
+    auto found = find_keyed_row(backend, command.args.at(0));
+    if (!found)
+        return report_error(err, found.error());
+    if (!found->row)
+        return report_error(err, no_table_error(found->key));
+    const store::TableRecord& t = *found->row;
     const std::int64_t now = unix_now();
     if (command.json) {
         out << table_json(t, now).dump(2) << '\n';
@@ -207,25 +208,10 @@ int run_stats(CacheBackend& backend, const CacheCommand& command, std::ostream& 
               std::ostream& err) {
     auto stats = backend.stats();
     if (!stats)
-        return report(err, stats.error());
+        return report_error(err, stats.error());
     const store::StoreSummary& s = stats->summary;
     if (command.json) {
-        Json j;
-        j["counters"] = Json::object();
-        for (const auto& info : store::statistic_infos())
-            if (!info.retired)
-                j["counters"][std::string(info.name)] = stats->counters.get(info.id);
-        Json st;
-        st["tables"] = s.tables;
-        st["table_entries"] = s.table_entries;
-        st["table_bytes"] = s.table_bytes;
-        st["meshes"] = s.meshes;
-        st["mesh_bytes"] = s.mesh_bytes;
-        st["jobs_unfinished"] = s.jobs_unfinished;
-        st["file_bytes"] = s.file_bytes;
-        st["schema_version"] = s.schema_version;
-        j["store"] = std::move(st);
-        out << j.dump(2) << '\n';
+        out << stats_json(*stats).dump(2) << '\n';
         return 0;
     }
     out << "Statistics (" << backend.describe() << "):\n";

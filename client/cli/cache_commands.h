@@ -30,6 +30,21 @@ struct CacheCommand {
 // not_found (no stored key has that prefix).
 Result<table::TableKey> resolve_key(CacheBackend& backend, std::string_view text);
 
+// A KEY argument, resolved, and the row stored under it.
+struct KeyedRow {
+    table::TableKey key{};
+    std::optional<store::TableRecord> row;  // nullopt: gone since the key was resolved
+};
+
+// Returns resolve_key(text) and its row (backend.find_table). Fails as those two do.
+Result<KeyedRow> find_keyed_row(CacheBackend& backend, std::string_view text);
+
+// Returns the not_found Error "no table <32 hex digits>".
+Error no_table_error(const table::TableKey& key);
+
+// Prints "caustics-cache: error: MESSAGE" to `err`; returns 1 (the exit status).
+int report_error(std::ostream& err, const Error& error);
+
 // ls: tables grouped by mesh hash (tables, light, chain, entries, size, age).
 int run_ls(CacheBackend& backend, const CacheCommand& command, std::ostream& out,
            std::ostream& err);

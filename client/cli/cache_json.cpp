@@ -53,4 +53,38 @@ Json verify_json(const store::VerifyResult& result) {
     return j;
 }
 
+Json listed_mesh_json(const scene::MeshHash& hash, const store::MeshRecord* stored,
+                      const std::vector<const store::TableRecord*>& tables) {
+    Json j;
+    j["hash"] = hash.to_hex();
+    j["stored"] = stored != nullptr;
+    j["triangles"] = stored ? Json(stored->triangles) : Json(nullptr);
+    j["bytes"] = stored ? Json(stored->bytes) : Json(nullptr);
+    j["tables"] = Json::array();
+    for (const auto* t : tables)
+        j["tables"].push_back(store::key_to_hex(t->key));
+    return j;
+}
+
+Json stats_json(const CacheStats& stats) {
+    Json counters = Json::object();
+    for (const auto& info : store::statistic_infos())
+        if (!info.retired)
+            counters[std::string(info.name)] = stats.counters.get(info.id);
+    const store::StoreSummary& s = stats.summary;
+    Json totals;
+    totals["tables"] = s.tables;
+    totals["table_entries"] = s.table_entries;
+    totals["table_bytes"] = s.table_bytes;
+    totals["meshes"] = s.meshes;
+    totals["mesh_bytes"] = s.mesh_bytes;
+    totals["jobs_unfinished"] = s.jobs_unfinished;
+    totals["file_bytes"] = s.file_bytes;
+    totals["schema_version"] = s.schema_version;
+    Json j;
+    j["counters"] = std::move(counters);
+    j["store"] = std::move(totals);
+    return j;
+}
+
 } // namespace caustics::cli

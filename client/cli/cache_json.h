@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +24,17 @@ Json mesh_json(const store::MeshRecord& mesh);
 
 // {"key", "status", "message"}
 Json verify_json(const store::VerifyResult& result);
+
+// One mesh of `ls --json`: {"hash", "stored", "triangles", "bytes" (both null when the
+// mesh is not stored), "tables": [key hex...]}; `stored` may be null, `tables` are the
+// tables that use the mesh.
+Json listed_mesh_json(const scene::MeshHash& hash, const store::MeshRecord* stored,
+                      const std::vector<const store::TableRecord*>& tables);
+
+// {"counters": {name: value, ...} (every statistic not retired, in id order),
+//  "store": {"tables", "table_entries", "table_bytes", "meshes", "mesh_bytes",
+//            "jobs_unfinished", "file_bytes", "schema_version"}}
+Json stats_json(const CacheStats& stats);
 
 // Returns the 16 lowercase hex digits of a 64-bit checksum.
 std::string checksum_hex(std::uint64_t checksum);
