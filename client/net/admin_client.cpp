@@ -15,15 +15,6 @@ tl::unexpected<Error> malformed(const CacheClient::Impl& impl, const char* what,
     return fail(ErrorCode::io_error, impl.prefix(what) + "malformed reply: " + detail);
 }
 
-RemoteTableState state_of(v1::TableState state) {
-    switch (state) {
-    case v1::TABLE_STATE_PENDING: return RemoteTableState::pending;
-    case v1::TABLE_STATE_COMPLETE: return RemoteTableState::complete;
-    case v1::TABLE_STATE_FAILED: return RemoteTableState::failed;
-    default: return RemoteTableState::absent;
-    }
-}
-
 // Returns the record of `info`, or the reason it is malformed.
 Result<RemoteTableRecord> record_of(const v1::TableInfo& info) {
     RemoteTableRecord r;
@@ -31,7 +22,7 @@ Result<RemoteTableRecord> record_of(const v1::TableInfo& info) {
     if (!key)
         return fail(ErrorCode::io_error, "a table key is not 16 bytes");
     r.key = *key;
-    r.state = state_of(info.state());
+    r.state = state_from_proto(info.state());
     r.format_version = info.table_format_version();
     if (r.state == RemoteTableState::complete) {
         // caustics.v1.Chain numbers the canonical order from 1 (CHAIN_R = 1 ... TT = 6).
@@ -73,6 +64,19 @@ Result<std::vector<table::TableKey>> keys_of(
     return keys;
 }
 
+// Runs EvictTables (by keys or by age) and returns its answer; io_error for a reply
+// with a malformed key, otherwise fails as the call does.
+Result<RemoteEvictResult> evict_tables(CacheClient::Impl& impl,
+                                       const v1::EvictTablesRequest& request) {
+    v1::EvictTablesResponse reply;
+    CAUSTICS_TRY(impl.unary("EvictTables", &CacheStub::EvictTables, request, &reply));
+    auto evicted = keys_of(reply.evicted_keys());
+    auto skipped = keys_of(reply.skipped_keys());  // empty when evicting by age
+    if (!evicted || !skipped)
+        return malformed(impl, "EvictTables", "a table key is not 16 bytes");
+    return RemoteEvictResult{std::move(*evicted), std::move(*skipped), reply.bytes_freed()};
+}
+
 }  // namespace
 
 AdminClient::AdminClient(std::shared_ptr<grpc::Channel> channel, std::string target,
@@ -103,10 +107,7 @@ Result<std::vector<RemoteTableRecord>> AdminClient::list_tables(
     if (mesh)
         request.set_mesh_hash(hash_bytes(*mesh));
     v1::ListTablesResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "ListTables", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->ListTables(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(m_impl->unary("ListTables", &CacheStub::ListTables, request, &reply));
     std::vector<RemoteTableRecord> out;
     out.reserve(static_cast<std::size_t>(reply.tables_size()));
     for (const v1::TableInfo& info : reply.tables()) {
@@ -122,10 +123,8 @@ Result<RemoteTableRecord> AdminClient::table_record(const table::TableKey& key) 
     v1::GetTableInfoRequest request;
     request.set_table_key(key_bytes(key));
     v1::TableInfo reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "GetTableInfo", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->GetTableInfo(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(
+        m_impl->unary("GetTableInfo", &CacheStub::GetTableInfo, request, &reply));
     auto record = record_of(reply);
     if (!record)
         return malformed(*m_impl, "GetTableInfo", record.error().message);
@@ -138,10 +137,7 @@ Result<std::optional<RemoteInspection>> AdminClient::inspect_table(const table::
     v1::InspectTableRequest request;
     request.set_table_key(key_bytes(key));
     v1::InspectTableResponse reply;
-    auto called = m_impl->with_retries(
-        "InspectTable", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->InspectTable(&ctx, request, &reply);
-        });
+    auto called = m_impl->unary("InspectTable", &CacheStub::InspectTable, request, &reply);
     if (!called && called.error().code == ErrorCode::not_found)
         return std::optional<RemoteInspection>();
     CAUSTICS_TRY(called);
@@ -165,19 +161,9 @@ Result<std::optional<RemoteInspection>> AdminClient::inspect_table(const table::
 Result<RemoteStats> AdminClient::stats() {
     v1::GetStatsRequest request;
     v1::GetStatsResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "GetStats", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->GetStats(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(m_impl->unary("GetStats", &CacheStub::GetStats, request, &reply));
     RemoteStats s;
-    s.totals.hits = reply.hits();
-    s.totals.misses = reply.misses();
-    s.totals.computed = reply.computed();
-    s.totals.bytes_served = reply.bytes_served();
-    s.totals.corrupt_entries = reply.corrupt_entries();
-    s.totals.tables = reply.tables();
-    s.totals.meshes = reply.meshes();
-    s.totals.table_bytes = reply.table_bytes();
+    s.totals = server_stats_from_proto(reply);
     s.mesh_bytes = reply.mesh_bytes();
     s.jobs_running = reply.jobs_running();
     s.jobs_queued = reply.jobs_queued();
@@ -193,10 +179,7 @@ Result<std::vector<RemoteVerifyResult>> AdminClient::verify(std::optional<table:
         request.set_table_key(key_bytes(*key));
     request.set_evict_corrupt(evict_corrupt);
     v1::VerifyTableResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "VerifyTable", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->VerifyTable(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(m_impl->unary("VerifyTable", &CacheStub::VerifyTable, request, &reply));
     std::vector<RemoteVerifyResult> out;
     for (const v1::VerifyResult& r : reply.results()) {
         const auto k = key_from_bytes(r.table_key());
@@ -215,20 +198,7 @@ Result<RemoteEvictResult> AdminClient::evict_keys(std::span<const table::TableKe
     for (const table::TableKey& k : keys)
         request.add_table_keys(key_bytes(k));
     request.set_dry_run(dry_run);
-    v1::EvictTablesResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "EvictTables", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->EvictTables(&ctx, request, &reply);
-        }));
-    RemoteEvictResult out;
-    auto evicted = keys_of(reply.evicted_keys());
-    auto skipped = keys_of(reply.skipped_keys());
-    if (!evicted || !skipped)
-        return malformed(*m_impl, "EvictTables", "a table key is not 16 bytes");
-    out.evicted = std::move(*evicted);
-    out.skipped = std::move(*skipped);
-    out.bytes_freed = reply.bytes_freed();
-    return out;
+    return evict_tables(*m_impl, request);
 }
 
 Result<RemoteEvictResult> AdminClient::evict_older_than(std::int64_t age_seconds,
@@ -239,18 +209,7 @@ Result<RemoteEvictResult> AdminClient::evict_older_than(std::int64_t age_seconds
     v1::EvictTablesRequest request;
     request.set_older_than_seconds(age_seconds);
     request.set_dry_run(dry_run);
-    v1::EvictTablesResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "EvictTables", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->EvictTables(&ctx, request, &reply);
-        }));
-    RemoteEvictResult out;
-    auto evicted = keys_of(reply.evicted_keys());
-    if (!evicted)
-        return malformed(*m_impl, "EvictTables", "a table key is not 16 bytes");
-    out.evicted = std::move(*evicted);
-    out.bytes_freed = reply.bytes_freed();
-    return out;
+    return evict_tables(*m_impl, request);
 }
 
 }  // namespace caustics::net

@@ -48,18 +48,11 @@ Result<RemoteTableInfo> CacheClient::table_info(const table::TableKey& key) {
     v1::GetTableInfoRequest request;
     request.set_table_key(key_bytes(key));
     v1::TableInfo reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "GetTableInfo", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->GetTableInfo(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(
+        m_impl->unary("GetTableInfo", &CacheStub::GetTableInfo, request, &reply));
     RemoteTableInfo info;
     info.key = key;
-    switch (reply.state()) {
-    case v1::TABLE_STATE_PENDING: info.state = RemoteTableState::pending; break;
-    case v1::TABLE_STATE_COMPLETE: info.state = RemoteTableState::complete; break;
-    case v1::TABLE_STATE_FAILED: info.state = RemoteTableState::failed; break;
-    default: info.state = RemoteTableState::absent; break;
-    }
+    info.state = state_from_proto(reply.state());
     info.entry_count = reply.entry_count();
     info.serialized_bytes = reply.serialized_bytes();
     info.band_count = reply.band_count();
@@ -74,10 +67,7 @@ Result<std::vector<scene::MeshHash>> CacheClient::missing_meshes(
     for (const scene::MeshHash& h : hashes)
         request.add_mesh_hashes(hash_bytes(h));
     v1::HasMeshesResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "HasMeshes", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->HasMeshes(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(m_impl->unary("HasMeshes", &CacheStub::HasMeshes, request, &reply));
     std::vector<scene::MeshHash> missing;
     for (const std::string& bytes : reply.missing()) {
         auto hash = hash_from_bytes(bytes);
@@ -132,11 +122,8 @@ Result<PrecomputeTicket> CacheClient::request_precompute(const TableRequest& tab
     to_proto(table, request.mutable_spec());
     request.set_expected_table_key(key_bytes(table.key));
     v1::RequestPrecomputeResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "RequestPrecompute", m_impl->m_options.call_timeout,
-        [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->RequestPrecompute(&ctx, request, &reply);
-        }));
+    CAUSTICS_TRY(
+        m_impl->unary("RequestPrecompute", &CacheStub::RequestPrecompute, request, &reply));
     PrecomputeTicket ticket;
     const auto key = key_from_bytes(reply.table_key());
     if (!key || *key != table.key)
@@ -154,20 +141,8 @@ Result<PrecomputeTicket> CacheClient::request_precompute(const TableRequest& tab
 Result<ServerStats> CacheClient::server_stats() {
     v1::GetStatsRequest request;
     v1::GetStatsResponse reply;
-    CAUSTICS_TRY(m_impl->with_retries(
-        "GetStats", m_impl->m_options.call_timeout, [&](grpc::ClientContext& ctx, bool&) {
-            return m_impl->m_stub->GetStats(&ctx, request, &reply);
-        }));
-    ServerStats s;
-    s.hits = reply.hits();
-    s.misses = reply.misses();
-    s.computed = reply.computed();
-    s.bytes_served = reply.bytes_served();
-    s.corrupt_entries = reply.corrupt_entries();
-    s.tables = reply.tables();
-    s.meshes = reply.meshes();
-    s.table_bytes = reply.table_bytes();
-    return s;
+    CAUSTICS_TRY(m_impl->unary("GetStats", &CacheStub::GetStats, request, &reply));
+    return server_stats_from_proto(reply);
 }
 
 }  // namespace caustics::net

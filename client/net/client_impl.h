@@ -18,6 +18,9 @@
 
 namespace caustics::net {
 
+// The generated client stub; its unary methods are what Impl::unary runs.
+using CacheStub = v1::CacheService::Stub;
+
 struct CacheClient::Impl {
     Impl(std::shared_ptr<grpc::Channel> channel, std::string target, ClientOptions options)
         : m_channel(std::move(channel)), m_stub(v1::CacheService::NewStub(m_channel)),
@@ -151,8 +154,22 @@ struct CacheClient::Impl {
         }
     }
 
+    // Runs the unary stub method `rpc` (e.g. &CacheStub::GetStats) on
+    // `request` under call_timeout and the retry rule above; `reply` holds the answer of
+    // the last attempt. Fails as with_retries.
+    template <typename Request, typename Reply>
+    Result<void> unary(const char* what,
+                       grpc::Status (CacheStub::*rpc)(grpc::ClientContext*, const Request&,
+                                                      Reply*),
+                       const Request& request, Reply* reply) {
+        return with_retries(what, m_options.call_timeout,
+                            [&](grpc::ClientContext& ctx, bool&) {
+                                return (m_stub.get()->*rpc)(&ctx, request, reply);
+                            });
+    }
+
     std::shared_ptr<grpc::Channel> m_channel;
-    std::unique_ptr<v1::CacheService::Stub> m_stub;
+    std::unique_ptr<CacheStub> m_stub;
     std::string m_target;
     ClientOptions m_options;
     bool m_in_process = false;  // an InProcessChannel (no connectivity API)

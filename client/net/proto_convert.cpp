@@ -44,6 +44,28 @@ std::optional<scene::MeshHash> hash_from_bytes(const std::string& bytes) {
     return hash;
 }
 
+RemoteTableState state_from_proto(v1::TableState state) {
+    switch (state) {
+    case v1::TABLE_STATE_PENDING: return RemoteTableState::pending;
+    case v1::TABLE_STATE_COMPLETE: return RemoteTableState::complete;
+    case v1::TABLE_STATE_FAILED: return RemoteTableState::failed;
+    default: return RemoteTableState::absent;
+    }
+}
+
+ServerStats server_stats_from_proto(const v1::GetStatsResponse& reply) {
+    ServerStats s;
+    s.hits = reply.hits();
+    s.misses = reply.misses();
+    s.computed = reply.computed();
+    s.bytes_served = reply.bytes_served();
+    s.corrupt_entries = reply.corrupt_entries();
+    s.tables = reply.tables();
+    s.meshes = reply.meshes();
+    s.table_bytes = reply.table_bytes();
+    return s;
+}
+
 void to_proto(const TableRequest& request, v1::PrecomputeSpec* out) {
     out->set_chain(chain_to_proto(request.spec.chain));
     out->set_light_index(static_cast<std::uint32_t>(request.spec.light));

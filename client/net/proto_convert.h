@@ -9,6 +9,7 @@
 #include <grpcpp/support/status.h>
 
 #include "caustics/v1/cache_service.pb.h"
+#include "client/net/cache_client.h"
 #include "client/net/table_spec.h"
 #include "common/scene/mesh_hash.h"
 #include "common/table/table.h"
@@ -24,6 +25,12 @@ std::optional<table::TableKey> key_from_bytes(const std::string& bytes);
 std::string hash_bytes(const scene::MeshHash& hash);
 // Returns the hash of a 16-byte `bytes` value, or nullopt for any other length.
 std::optional<scene::MeshHash> hash_from_bytes(const std::string& bytes);
+
+// Returns the state of a caustics.v1.TableState (UNSPECIFIED and unknown values: absent).
+RemoteTableState state_from_proto(v1::TableState state);
+
+// Returns the persistent counters of a GetStats answer (hits ... table_bytes).
+ServerStats server_stats_from_proto(const v1::GetStatsResponse& reply);
 
 // Fills `out` with the PrecomputeSpec of `request` (every field; never fails).
 void to_proto(const TableRequest& request, v1::PrecomputeSpec* out);
