@@ -16,10 +16,6 @@ target_link_libraries(caustics-bounds PRIVATE caustics_cli_args caustics_common
 target_compile_definitions(caustics-bounds PRIVATE
   CAUSTICS_VERSION="${PROJECT_VERSION}")
 
-# The render driver (light tracer, film and passes) belongs to caustics_render too; its
-# sources are listed here, next to the caustics-render tool that drives it.
-target_sources(caustics_render PRIVATE render/light_tracer.cpp render/renderer.cpp)
-
 # caustics-render: the render worker (CONTRACT.md). Tables come from render_tables.cpp.
 add_executable(caustics-render cli/render_main.cpp cli/render_options.cpp
   cli/render_output.cpp cli/render_tables.cpp cli/scene_summary.cpp)
@@ -28,13 +24,6 @@ target_link_libraries(caustics-render PRIVATE caustics_cli_args caustics_render
 target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")
 # Tables through the cache service: remote (--server) or embedded (client/net).
 target_link_libraries(caustics-render PRIVATE caustics_net_embedded)
-
-# The cache-maintenance calls of caustics.v1 (client/net/admin_client.*), on caustics_net's
-# deadline and retry rule; only caustics-cache --server uses them.
-add_library(caustics_net_admin STATIC net/admin_client.cpp)
-target_link_libraries(caustics_net_admin
-  PUBLIC caustics_net
-  PRIVATE caustics_proto gRPC::grpc++ caustics_warnings)
 
 # caustics-cache: the cache inspection CLI (CONTRACT.md). Offline (--db) it opens the
 # server's DB through caustics_store; --server talks caustics.v1 through client/net.

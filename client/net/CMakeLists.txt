@@ -17,3 +17,10 @@ add_library(caustics_net_embedded STATIC embedded.cpp)
 target_link_libraries(caustics_net_embedded
   PUBLIC caustics_net
   PRIVATE caustics_server_lib gRPC::grpc++ caustics_warnings)
+
+# The cache-maintenance calls of caustics.v1 (admin_client.*), on caustics_net's deadline
+# and retry rule; only caustics-cache --server uses them.
+add_library(caustics_net_admin STATIC admin_client.cpp)
+target_link_libraries(caustics_net_admin
+  PUBLIC caustics_net
+  PRIVATE caustics_proto gRPC::grpc++ caustics_warnings)
