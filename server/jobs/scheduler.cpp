@@ -17,6 +17,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// Progress ticks wake the job's watchers at most this often.
+constexpr std::chrono::milliseconds k_progress_notify_interval{100};
+
 double ms_since(Clock::time_point start) {
     return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
@@ -31,6 +34,11 @@ struct Scheduler::Job {
     JobPhase phase = JobPhase::queued;
     std::atomic<std::uint64_t> done{0};
     std::uint64_t total = 0;
+    // Steady-clock ticks after which the next progress write to the store is due; a
+    // bounder thread claims a write by advancing it (compare-exchange).
+    std::atomic<Clock::rep> next_progress_write{0};
+    // The same for the next wake-up of the watchers (WatchJob) on a progress tick.
+    std::atomic<Clock::rep> next_progress_notify{0};
     std::string error;
     Clock::time_point started{};
     double final_ms = 0.0;  // elapsed when it ended
@@ -175,8 +183,8 @@ std::optional<JobStatus> Scheduler::wait_for_change(std::uint64_t id,
     if (it == m_jobs.end())
         return std::nullopt;
     const std::shared_ptr<Job> job = it->second;
-    // Progress ticks do not notify (they come from every bounder thread); the timeout
-    // picks them up.
+    // Progress ticks notify at most every k_progress_notify_interval, without the mutex:
+    // a wake-up lost that way is made up for by the timeout.
     m_changed.wait_for(lock, timeout, [&] { return snapshot(*job).version != seen_version; });
     return snapshot(*job);
 }
@@ -265,12 +273,12 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     bounds::ComputeOptions options;
     options.threads = m_options.threads;
     options.progress = false;
+    job->next_progress_write.store((Clock::now() + m_options.progress_write_interval)
+                                       .time_since_epoch()
+                                       .count());
     Job* raw = job.get();
-    // Triangles done, kept monotone (the hook runs on the bounder's worker threads).
-    options.on_progress = [raw](std::size_t done, std::size_t) {
-        std::uint64_t seen = raw->done.load(std::memory_order_relaxed);
-        while (done > seen && !raw->done.compare_exchange_weak(seen, done)) {
-        }
+    options.on_progress = [this, raw](std::size_t done, std::size_t) {
+        on_triangles_done(*raw, done);
     };
     std::optional<table::Table> table;
     bounds::TableReport report;
@@ -305,6 +313,35 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms)", key,
                           table->entry_count(), payload.size(), report.seconds * 1000.0));
     finish(job, JobPhase::succeeded, "");
+}
+
+void Scheduler::on_triangles_done(Job& job, std::uint64_t done) {
+    // Triangles done, kept monotone (`done` values may arrive out of order).
+    std::uint64_t seen = job.done.load(std::memory_order_relaxed);
+    while (done > seen && !job.done.compare_exchange_weak(seen, done)) {
+    }
+    const Clock::rep now = Clock::now().time_since_epoch().count();
+    // Returns true for the one thread that finds `due` passed and moves it `interval` on.
+    const auto claim = [now](std::atomic<Clock::rep>& due, Clock::duration interval) {
+        Clock::rep at = due.load(std::memory_order_relaxed);
+        return now >= at && due.compare_exchange_strong(at, now + interval.count());
+    };
+    if (claim(job.next_progress_notify, k_progress_notify_interval))
+        m_changed.notify_all();
+    if (claim(job.next_progress_write, m_options.progress_write_interval))
+        write_progress(job);  // this thread won the write; the others go on bounding
+}
+
+void Scheduler::write_progress(Job& job) {
+    const std::uint64_t done = job.done.load(std::memory_order_relaxed);
+    if (job.total == 0)
+        return;
+    std::lock_guard<std::mutex> lock(m_write_mutex);
+    if (m_abandoned)
+        return;  // shutting down past the grace period: the store is not ours any more
+    const double fraction = static_cast<double>(done) / static_cast<double>(job.total);
+    if (auto r = m_store.set_job_progress(job.key, fraction); !r)
+        log::debug(fmt::format("job {}: progress not recorded: {}", job.id, r.error().message));
 }
 
 void Scheduler::finish(const std::shared_ptr<Job>& job, JobPhase phase, std::string error) {

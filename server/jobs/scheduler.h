@@ -57,6 +57,9 @@ struct SchedulerOptions {
     std::size_t max_queued = 256;  // queued jobs at most; more are refused
     std::string producer = "caustics-server";  // stored with each table
     std::size_t finished_kept = 1024;          // finished jobs kept for WatchJob by id
+    // A running job's store row gets its progress (triangles done / total) at most this
+    // often: one small write transaction each time.
+    std::chrono::milliseconds progress_write_interval{5000};
 };
 
 // The outcome of submit().
@@ -121,6 +124,8 @@ class Scheduler {
     void run(const std::shared_ptr<Job>& job);
     Result<std::shared_ptr<const scene::Scene>> rebuild_scene(const SliceSpec& slice);
     void finish(const std::shared_ptr<Job>& job, JobPhase phase, std::string error);
+    void on_triangles_done(Job& job, std::uint64_t done);  // bounder threads
+    void write_progress(Job& job);                         // bounder threads
     JobStatus snapshot(const Job& job) const;  // m_mutex held
     void forget_old_jobs();                    // m_mutex held
 

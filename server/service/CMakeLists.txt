@@ -3,6 +3,7 @@
 target_sources(caustics_server_lib PRIVATE
   cache_core.cpp
   convert.cpp
+  service_admin.cpp
   service_host.cpp
   service_jobs.cpp
   service_tables.cpp

@@ -128,12 +128,27 @@ Result<TableStatus> CacheCore::table_status(const TableKey& key) {
     return st;
 }
 
-Result<std::optional<Payload>> CacheCore::open_table(const TableKey& key) {
+Result<std::optional<Payload>> CacheCore::open_table(const TableKey& key, store::ReadMode mode) {
     std::unique_lock<std::mutex> lock(m_cache_mutex);
     for (;;) {
         const auto it = m_cache.find(key);
-        if (it != m_cache.end() && Clock::now() - it->second.loaded < m_options.payload_cache_ttl)
-            return std::optional<Payload>(it->second.payload);
+        if (it != m_cache.end() &&
+            Clock::now() - it->second.loaded < m_options.payload_cache_ttl) {
+            Payload cached = it->second.payload;
+            if (mode != store::ReadMode::serve)
+                return std::optional<Payload>(std::move(cached));
+            // A hit from memory reads no row: record the use as a store read would (the
+            // store writes at most once a minute per table).
+            lock.unlock();
+            const auto touched = m_store.touch_table(key);
+            if (!touched)  // the payload is good either way; it only looks older
+                log::warn("table " + jobs::short_key(key) + ": " + touched.error().message);
+            if (!touched || *touched)
+                return std::optional<Payload>(std::move(cached));
+            lock.lock();  // the row is gone (evicted by another process): a miss
+            drop_cached(key);
+            continue;
+        }
         if (!m_loading.contains(key))
             break;
         m_cache_loaded.wait(lock);
@@ -141,7 +156,7 @@ Result<std::optional<Payload>> CacheCore::open_table(const TableKey& key) {
     m_loading[key] = 1;
     lock.unlock();
     LoadingGuard guard{lock, m_cache_loaded, m_loading, key};
-    CAUSTICS_TRY_ASSIGN(auto bytes, m_store.get_payload(key, store::ReadMode::serve));
+    CAUSTICS_TRY_ASSIGN(auto bytes, m_store.get_payload(key, mode));
     lock.lock();
     drop_cached(key);
     if (!bytes)
@@ -186,6 +201,29 @@ Result<std::vector<store::TableRecord>> CacheCore::list_tables(
     if (limit > 0 && rows.size() > limit)
         rows.resize(limit);
     return rows;
+}
+
+Result<std::vector<MeshUse>> CacheCore::list_meshes() {
+    CAUSTICS_TRY_ASSIGN(const std::vector<store::MeshRecord> meshes, m_store.list_meshes());
+    CAUSTICS_TRY_ASSIGN(const std::vector<store::TableRecord> tables,
+                        m_store.list_tables(std::nullopt));  // ordered by key
+    std::map<scene::MeshHash, std::vector<TableKey>> users;
+    for (const store::TableRecord& t : tables) {
+        for (const scene::MeshHash& h : t.mesh_hashes) {
+            std::vector<TableKey>& keys = users[h];
+            if (keys.empty() || keys.back() != t.key)  // a mesh used twice by one table
+                keys.push_back(t.key);
+        }
+    }
+    std::vector<MeshUse> out;
+    out.reserve(meshes.size());
+    for (const store::MeshRecord& m : meshes) {
+        MeshUse use{m, {}};
+        if (const auto it = users.find(m.hash); it != users.end())
+            use.tables = it->second;
+        out.push_back(std::move(use));
+    }
+    return out;
 }
 
 Result<std::optional<Inspection>> CacheCore::inspect(const TableKey& key) {
@@ -265,6 +303,7 @@ Result<EvictOutcome> CacheCore::evict_older_than(std::int64_t age_seconds, bool 
                         m_store.evict_older_than(age_seconds, dry_run));
     EvictOutcome out;
     out.bytes = report.bytes;
+    out.meshes = report.meshes;
     std::lock_guard<std::mutex> lock(m_cache_mutex);
     for (const store::TableRecord& r : report.tables) {
         out.evicted.push_back(r.key);

@@ -73,8 +73,15 @@ struct StatsSnapshot {
 // The outcome of an eviction.
 struct EvictOutcome {
     std::vector<TableKey> evicted;
-    std::vector<TableKey> skipped;  // unknown keys, or keys with a running job
-    std::uint64_t bytes = 0;
+    std::vector<TableKey> skipped;          // unknown keys, or keys with a running job
+    std::vector<store::MeshRecord> meshes;  // evicted with them (by age only)
+    std::uint64_t bytes = 0;                // tables' and meshes' bytes
+};
+
+// A stored mesh and the stored tables that depend on it (ListMeshes).
+struct MeshUse {
+    store::MeshRecord record;
+    std::vector<TableKey> tables;  // in key order; empty for an unused mesh
 };
 
 class CacheCore {
@@ -104,14 +111,18 @@ class CacheCore {
     // Returns the state of `key` (reads only rows, not payloads).
     Result<TableStatus> table_status(const TableKey& key);
     // Returns the verified payload of `key` (shared; cached), or nullopt when absent or
-    // corrupt (corrupt: counted and deleted by the store).
-    Result<std::optional<Payload>> open_table(const TableKey& key);
+    // corrupt (corrupt: counted and deleted by the store). ReadMode::serve records the
+    // use (last_access, also when the payload comes from the cache); inspect does not.
+    Result<std::optional<Payload>> open_table(const TableKey& key,
+                                              store::ReadMode mode = store::ReadMode::serve);
     // Counts a stream's served bytes (and a complete table served when `whole`).
     void count_served(std::uint64_t bytes, bool whole);
 
     // Returns table rows (optionally of one mesh), newest first, at most `limit` (0: all).
     Result<std::vector<store::TableRecord>> list_tables(std::optional<scene::MeshHash> mesh,
                                                         std::size_t limit);
+    // Returns every stored mesh (ordered by hash) with the tables that use it.
+    Result<std::vector<MeshUse>> list_meshes();
     // Returns the decoded details of `key`, or nullopt when absent or corrupt.
     Result<std::optional<Inspection>> inspect(const TableKey& key);
     // Verifies `key` (or every table when nullopt); with `evict_corrupt`, failing tables
@@ -120,7 +131,8 @@ class CacheCore {
         std::optional<TableKey> key, bool evict_corrupt);
     // Evicts the given keys (or reports them, with dry_run).
     Result<EvictOutcome> evict_keys(std::span<const TableKey> keys, bool dry_run);
-    // Evicts tables not accessed for `age_seconds` (store::evict_older_than).
+    // Evicts tables not accessed for `age_seconds` and the meshes nothing uses then
+    // (store::evict_older_than).
     Result<EvictOutcome> evict_older_than(std::int64_t age_seconds, bool dry_run);
 
     // Returns counters, store totals and job counts.

@@ -42,6 +42,8 @@ class CacheServiceImpl final : public v1::CacheService::Service {
                              grpc::ServerWriter<v1::TableBand>* writer) override;
     grpc::Status ListTables(grpc::ServerContext* context, const v1::ListTablesRequest* request,
                             v1::ListTablesResponse* response) override;
+    grpc::Status ListMeshes(grpc::ServerContext* context, const v1::ListMeshesRequest* request,
+                            v1::ListMeshesResponse* response) override;
     grpc::Status InspectTable(grpc::ServerContext* context,
                               const v1::InspectTableRequest* request,
                               v1::InspectTableResponse* response) override;

@@ -156,6 +156,16 @@ std::uint32_t band_count(std::uint64_t bytes) {
     return static_cast<std::uint32_t>(std::max<std::uint64_t>(1, (bytes + k_band_bytes - 1) / k_band_bytes));
 }
 
+void mesh_to_info(const store::MeshRecord& mesh, const std::vector<table::TableKey>& tables,
+                  v1::MeshInfo* out) {
+    out->set_mesh_hash(mesh_hash_bytes(mesh.hash));
+    out->set_triangles(mesh.triangles);
+    out->set_bytes(mesh.bytes);
+    out->set_created_unix_ms(mesh.created_at * 1000);
+    for (const table::TableKey& k : tables)
+        out->add_table_keys(key_bytes(k));
+}
+
 void record_to_info(const store::TableRecord& r, v1::TableInfo* out) {
     out->set_table_key(key_bytes(r.key));
     out->set_state(v1::TABLE_STATE_COMPLETE);
@@ -175,6 +185,7 @@ void record_to_info(const store::TableRecord& r, v1::TableInfo* out) {
     out->set_last_access_unix_ms(r.last_access * 1000);
     out->set_compute_ms(r.compute_seconds * 1000.0);
     out->set_parameters(r.params);
+    out->set_producer(r.producer);
 }
 
 v1::JobState phase_to_proto(jobs::JobPhase phase) {

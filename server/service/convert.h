@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "caustics/v1/cache_service.pb.h"
 #include "common/scene/mesh_hash.h"
@@ -42,6 +43,10 @@ Result<scene::Chain> chain_from_proto(v1::Chain chain);
 Result<jobs::SliceSpec> slice_from_proto(const v1::PrecomputeSpec& spec);
 // Writes `slice` into `out` (what a worker sends).
 void slice_to_proto(const jobs::SliceSpec& slice, v1::PrecomputeSpec* out);
+
+// Writes a stored mesh row and the keys of the tables using it into `out`.
+void mesh_to_info(const store::MeshRecord& mesh, const std::vector<table::TableKey>& tables,
+                  v1::MeshInfo* out);
 
 // Writes a stored table row into `out` with state COMPLETE, sizes and band layout.
 void record_to_info(const store::TableRecord& record, v1::TableInfo* out);

@@ -75,6 +75,7 @@ class SqliteStore final : public Store {
     Result<std::optional<TableRecord>> find_table(const TableKey& key) override;
     Result<std::vector<TableRecord>> list_tables(std::optional<MeshHash> mesh) override;
     Result<VerifyResult> verify_table(const TableKey& key) override;
+    Result<bool> touch_table(const TableKey& key) override;
     Result<bool> evict_table(const TableKey& key) override;
     Result<EvictReport> evict_older_than(std::int64_t age_seconds, bool dry_run) override;
 

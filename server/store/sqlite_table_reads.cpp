@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// SqliteStore: checked table reads. A row whose payload fails its checks reads as a
-// miss, is logged, counted (store_corrupt_entry) and deleted (ccache: a bad entry is a
-// miss).
+// SqliteStore: checked table reads and last_access bookkeeping (touch_table). A row whose
+// payload fails its checks reads as a miss, is logged, counted (store_corrupt_entry) and
+// deleted (ccache: a bad entry is a miss).
 #include <string>
 
 #include "common/util/log.h"
@@ -10,10 +10,6 @@
 
 namespace caustics::store {
 namespace {
-
-// A served table's last_access is rewritten at most this often (seconds), so that many
-// fetches of one table do not each take the write lock.
-constexpr std::int64_t k_touch_interval = 60;
 
 struct Checked {
     TableRecord row;
@@ -65,6 +61,35 @@ Result<void> drop_corrupt(SqliteStore::Impl& impl, const TableKey& key, bool dec
     });
 }
 
+// Sets last_access of `key` to `now` (one write transaction). Returns whether a row was
+// there.
+Result<bool> write_last_access(SqliteStore::Impl& impl, const TableKey& key,
+                               std::int64_t now) {
+    return impl.write("touch a table", [&](sqlite::Connection& db) -> Result<bool> {
+        CAUSTICS_TRY_ASSIGN(auto stmt,
+                            db.prepare("UPDATE tables SET last_access = ? WHERE key = ?"));
+        stmt.bind(1, now).bind_blob(2, key);
+        CAUSTICS_TRY(stmt.run());
+        return db.changes() > 0;
+    });
+}
+
+// Returns the last_access of `key`, or nullopt when there is no such table.
+Result<std::optional<std::int64_t>> read_last_access(sqlite::Connection& db,
+                                                     const TableKey& key) {
+    CAUSTICS_TRY_ASSIGN(auto stmt, db.prepare("SELECT last_access FROM tables WHERE key = ?"));
+    stmt.bind_blob(1, key);
+    CAUSTICS_TRY_ASSIGN(const bool found, stmt.step());
+    if (!found)
+        return std::optional<std::int64_t>();
+    return std::optional<std::int64_t>(stmt.column_int(0));
+}
+
+// True when a last_access of `last_access` is due for rewriting at `now`.
+bool touch_due(std::int64_t last_access, std::int64_t now) {
+    return last_access < now - k_touch_interval_seconds;
+}
+
 // The common read path of get_table and get_payload.
 Result<std::optional<Checked>> checked_read(SqliteStore::Impl& impl, const TableKey& key,
                                             ReadMode mode, bool decode) {
@@ -78,23 +103,30 @@ Result<std::optional<Checked>> checked_read(SqliteStore::Impl& impl, const Table
         return std::optional<Checked>();
     }
     const std::int64_t now = impl.now();
-    if (mode == ReadMode::serve && impl.writer &&
-        checked->row.last_access < now - k_touch_interval) {
-        auto touched = impl.write("touch a table", [&](sqlite::Connection& db) {
-            auto stmt = db.prepare("UPDATE tables SET last_access = ? WHERE key = ?");
-            if (!stmt)
-                return Result<void>(tl::unexpected(stmt.error()));
-            stmt->bind(1, now).bind_blob(2, key);
-            return stmt->run();
-        });
+    if (mode == ReadMode::serve && impl.writer && touch_due(checked->row.last_access, now)) {
         // The table is good either way; a lost touch only makes it look older.
-        if (!touched)
+        if (auto touched = write_last_access(impl, key, now); !touched)
             log::warn("store: " + touched.error().message);
     }
     return checked;
 }
 
 }  // namespace
+
+Result<bool> SqliteStore::touch_table(const TableKey& key) {
+    if (!m_impl->writer)
+        return tl::unexpected(m_impl->read_only_error("touch a table"));
+    // Read first (a reader never waits for the writer): most hits find it recent.
+    CAUSTICS_TRY_ASSIGN(const auto last_access, m_impl->read([&](sqlite::Connection& db) {
+        return read_last_access(db, key);
+    }));
+    if (!last_access)
+        return false;
+    const std::int64_t now = m_impl->now();
+    if (!touch_due(*last_access, now))
+        return true;
+    return write_last_access(*m_impl, key, now);
+}
 
 Result<std::optional<table::Table>> SqliteStore::get_table(const TableKey& key,
                                                            ReadMode mode) {

@@ -83,9 +83,13 @@ struct TableRecord {
 TableRecord make_table_record(const table::Table& table, std::vector<MeshHash> mesh_hashes,
                               std::string producer, double compute_seconds);
 
+// A served table's last_access is rewritten at most this often (seconds), so that many
+// fetches of one table do not each take the write lock.
+inline constexpr std::int64_t k_touch_interval_seconds = 60;
+
 // How a read treats the entry's bookkeeping.
 enum class ReadMode {
-    serve,    // a client fetch: updates last_access (when writable)
+    serve,    // a client fetch: updates last_access (when writable; see touch_table)
     inspect,  // ls/show/export/verify: changes nothing but corrupt-entry deletion
 };
 
@@ -204,6 +208,12 @@ class Store {
     // Re-reads and checks the table (size, checksum, full decode, header vs row). Never
     // deletes or counts: the caller decides (e.g. evict_table). Fails only on I/O.
     virtual Result<VerifyResult> verify_table(const TableKey& key) = 0;
+    // Records a use of the table `key` that read nothing from the store (a hit served
+    // from a cache in memory): sets last_access to now, as a ReadMode::serve read does,
+    // unless it is already within k_touch_interval_seconds of now (then nothing is
+    // written, so frequent hits cost one small write a minute). Returns false when there
+    // is no such table. Fails io_error when the store is read-only.
+    virtual Result<bool> touch_table(const TableKey& key) = 0;
     // Removes the table `key`. Returns false if there was none. Counts table_evicted.
     virtual Result<bool> evict_table(const TableKey& key) = 0;
     // Removes tables whose last_access is older than now - age_seconds, then meshes

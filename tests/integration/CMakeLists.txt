@@ -11,10 +11,12 @@ set_tests_properties(bounds_cli PROPERTIES LABELS integration TIMEOUT 900)
 # binary as a child process), driven through the generated caustics.v1 stubs.
 add_executable(server_integration_test
   server_harness.cpp
+  server_admin_test.cpp
   server_cache_test.cpp
   server_errors_test.cpp
   server_key_test.cpp
   server_load_test.cpp
+  server_progress_test.cpp
   server_restart_test.cpp)
 target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_warnings
   GTest::gtest_main)

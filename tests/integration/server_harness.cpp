@@ -93,8 +93,9 @@ std::unique_ptr<Stub> connect(int port) {
 
 InProcessServer::InProcessServer(const std::filesystem::path& db,
                                  service::CoreOptions core_options,
-                                 service::HostOptions host_options) {
-    auto store = store::SqliteStore::open(db, store::OpenOptions{});
+                                 service::HostOptions host_options,
+                                 store::OpenOptions store_options) {
+    auto store = store::SqliteStore::open(db, store_options);
     if (!store)
         throw std::runtime_error(store.error().message);
     m_store = std::move(*store);
@@ -249,10 +250,11 @@ std::vector<v1::JobProgress> watch(Stub& stub, const std::string& table_key) {
 }
 
 grpc::Status fetch(Stub& stub, const std::string& table_key, std::vector<std::uint8_t>* bytes,
-                   std::uint32_t first_band, std::vector<v1::TableBand>* bands) {
+                   std::uint32_t first_band, std::vector<v1::TableBand>* bands, bool inspect) {
     v1::StreamTableRequest req;
     req.set_table_key(table_key);
     req.set_first_band(first_band);
+    req.set_inspect(inspect);
     auto ctx = context(120.0);
     auto reader = stub.StreamTable(ctx.get(), req);
     v1::TableBand band;
@@ -275,9 +277,10 @@ std::vector<std::uint8_t> obtain_table(Stub& stub, const scene::Scene& scene,
     if (resp.state() != v1::TABLE_STATE_COMPLETE) {
         const auto progress = watch(stub, resp.table_key());
         EXPECT_FALSE(progress.empty());
-        if (!progress.empty())
+        if (!progress.empty()) {
             EXPECT_EQ(progress.back().state(), v1::JOB_STATE_SUCCEEDED)
                 << progress.back().error_message();
+        }
     }
     std::vector<std::uint8_t> bytes;
     const grpc::Status f = fetch(stub, resp.table_key(), &bytes);

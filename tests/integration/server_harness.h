@@ -58,12 +58,14 @@ std::unique_ptr<grpc::ClientContext> context(double seconds = 60.0);
 // Returns a stub on a new channel to 127.0.0.1:port (each call: a separate client).
 std::unique_ptr<Stub> connect(int port);
 
-// caustics-server's pieces in this process, listening on 127.0.0.1:0.
+// caustics-server's pieces in this process, listening on 127.0.0.1:0, on the store
+// `db` opened with `store_options` (e.g. a test clock).
 class InProcessServer {
   public:
     explicit InProcessServer(const std::filesystem::path& db,
                              service::CoreOptions core_options = {},
-                             service::HostOptions host_options = {});
+                             service::HostOptions host_options = {},
+                             store::OpenOptions store_options = {});
     ~InProcessServer();
     int port() const { return m_host->port(); }
     std::unique_ptr<Stub> stub() const { return connect(port()); }
@@ -109,10 +111,11 @@ grpc::Status request(Stub& stub, const v1::PrecomputeSpec& spec,
                      v1::RequestPrecomputeResponse* response);
 // Watches the job of `table_key` until a terminal state; returns every message.
 std::vector<v1::JobProgress> watch(Stub& stub, const std::string& table_key);
-// StreamTable from `first_band`; appends the bands' data to `bytes` and their headers
-// (data cleared) to `bands` when given.
+// StreamTable from `first_band` (an inspection read when `inspect`); appends the bands'
+// data to `bytes` and their headers (data cleared) to `bands` when given.
 grpc::Status fetch(Stub& stub, const std::string& table_key, std::vector<std::uint8_t>* bytes,
-                   std::uint32_t first_band = 0, std::vector<v1::TableBand>* bands = nullptr);
+                   std::uint32_t first_band = 0, std::vector<v1::TableBand>* bands = nullptr,
+                   bool inspect = false);
 // Uploads, requests, watches and fetches the (chain) table of `scene`; asserts each step
 // and returns the serialized table.
 std::vector<std::uint8_t> obtain_table(Stub& stub, const scene::Scene& scene,
