@@ -59,8 +59,9 @@ class CacheBackend {
 Result<std::unique_ptr<CacheBackend>> open_db_backend(const std::filesystem::path& path,
                                                       bool writable);
 
-// Connects to a live server at HOST:PORT. Fails until the gRPC client (client/net)
-// provides it: returns invalid_argument saying so.
+// Connects to a live caustics-server at HOST:PORT (caustics.v1 through client/net:
+// AdminClient and CacheClient on one channel). Fails io_error ("cannot connect to server
+// ...") when it cannot connect within 5 s, at once when the connection is refused.
 Result<std::unique_ptr<CacheBackend>> open_server_backend(const std::string& address);
 
 } // namespace caustics::cli
