@@ -36,6 +36,21 @@ def mean_spread(rows, x_key, y_key):
             np.array([y.max() for y in ys]))
 
 
+def by_budget(rows, y_key):
+    """Groups rows by time budget; returns mean render time, mean y, min y, max y."""
+    groups = defaultdict(list)
+    for row in rows:
+        groups[num(row, "budget_s")].append(row)
+    xs, ys, los, his = [], [], [], []
+    for budget in sorted(groups):
+        y = np.array([num(r, y_key) for r in groups[budget]])
+        xs.append(np.mean([num(r, "render_s") for r in groups[budget]]))
+        ys.append(y.mean())
+        los.append(y.min())
+        his.append(y.max())
+    return np.array(xs), np.array(ys), np.array(los), np.array(his)
+
+
 def plot_convergence(out):
     rows = read(out / "convergence.csv")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -45,13 +60,13 @@ def plot_convergence(out):
             sel = [r for r in rows if r["mode"] == mode]
             if not sel:
                 continue
-            x, y, lo, hi = mean_spread(sel, "render_s", key)
+            x, y, lo, hi = by_budget(sel, key)
             ax.errorbar(x, y, yerr=[y - lo, hi - y], marker="o", capsize=3,
                         color=COLORS[mode], label=mode)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel("render time [s] (precompute excluded)")
-        ax.set_ylabel("relMSE vs long enumerate reference")
+        ax.set_xlabel("render time [s] (precompute excluded; mean over seeds)")
+        ax.set_ylabel("relMSE vs enumerate reference")
         ax.set_title(f"Equal-time error, {title}")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()

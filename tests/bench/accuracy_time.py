@@ -47,8 +47,9 @@ def run(cmd, **kw):
 
 
 class Tools:
-    def __init__(self, build, threads, cache_db):
+    def __init__(self, build, threads, cache_db, reuse=False):
         self.build = Path(build)
+        self.reuse = reuse
         self.cache_db = cache_db
         self.threads = threads
         self.render_bin = self.build / "client" / "caustics-render"
@@ -60,6 +61,8 @@ class Tools:
 
     def render(self, scene, out, mode, seed, spp=None, budget=None, gamma=None,
                extra=()):
+        if self.reuse and Path(out).exists():  # resume: an earlier run's render
+            return self.attributes(out)
         cmd = [self.render_bin, scene, "--out", out, "--mode", mode, "--seed", seed,
                "--threads", self.threads, "--cache-db", self.cache_db, "-q", *extra]
         if spp is not None:
@@ -277,13 +280,16 @@ def main():
     parser.add_argument("--size", default=None, help="image size WxH (default: the scene's)")
     parser.add_argument("--mesh", default=None, help="replace the scene's specular mesh")
     parser.add_argument("--quick", action="store_true", help="tiny CI smoke version")
+    parser.add_argument("--reuse", action="store_true",
+                        help="keep renders already in the work folder (resume, re-plot)")
     parser.add_argument("--shared", default=root.parent / "shared")
     args = parser.parse_args()
 
     out = Path(args.out)
     work = Path(args.work) if args.work else out / "work"
     work.mkdir(parents=True, exist_ok=True)
-    tools = Tools(args.build, args.threads, work / "cache.db")
+    out.mkdir(parents=True, exist_ok=True)
+    tools = Tools(args.build, args.threads, work / "cache.db", reuse=args.reuse)
     only = set(args.only.split(","))
     budgets = [float(b) for b in args.budgets.split(",")]
     seeds = list(range(1, args.seeds + 1))
