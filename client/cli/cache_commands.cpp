@@ -136,7 +136,8 @@ int run_ls(CacheBackend& backend, const CacheCommand& command, std::ostream& out
         const auto it = stored.find(hash);
         out << "mesh " << hash.to_hex() << "  ";
         if (it != stored.end())
-            out << it->second->triangles << " triangles, " << format_bytes(it->second->bytes);
+            out << it->second->triangles << " triangles, " << format_bytes(it->second->bytes)
+                << ", stored " << format_age(now - it->second->created_at) << " ago";
         else
             out << "(mesh not stored)";
         out << ", " << list.size() << (list.size() == 1 ? " table\n" : " tables\n");

@@ -10,7 +10,9 @@
 #include "client/cli/cache_backend.h"
 #include "client/cli/cache_commands.h"
 #include "client/cli/cache_format.h"
+#include "client/cli/cache_server_meshes.h"
 #include "client/cli/cli_args.h"
+#include "server/config/token_file.h"
 
 namespace {
 
@@ -36,6 +38,8 @@ KEY is 32 hex digits or a unique prefix of at least 4.
 Common options:
   --db PATH        work offline on the server's SQLite file (read-only, except evict)
   --server H:P     talk to a live caustics-server
+  --token-file F   with --server: send the shared secret in file F (as the server's
+                   --token-file: its first line, at least 16 characters)
   --json           machine-readable output (ls, show, stats, verify, evict --older-than)
   --dry-run        evict: only print what would be removed
 
@@ -50,6 +54,7 @@ fails verify); 2 on a usage error.
 struct Options {
     std::optional<std::string> server;
     std::optional<std::string> db;
+    std::optional<std::string> token_file;
     std::optional<std::string> older_than_text;
     caustics::cli::CacheCommand command;
 };
@@ -64,6 +69,8 @@ Options parse_options(int argc, char** argv) {
             o.server = args.value();
         } else if (arg == "--db") {
             o.db = args.value();
+        } else if (arg == "--token-file") {
+            o.token_file = args.value();
         } else if (arg == "--json") {
             o.command.json = true;
         } else if (arg == "--dry-run") {
@@ -82,6 +89,8 @@ Options parse_options(int argc, char** argv) {
     }
     if (o.server.has_value() == o.db.has_value())
         args.usage_error("give exactly one of --server HOST:PORT and --db PATH");
+    if (o.token_file && !o.server)
+        args.usage_error("--token-file only applies to --server");
     auto& c = o.command;
     if (c.name.empty())
         args.usage_error("no command given (ls, show, stats, verify, evict, export)");
@@ -140,8 +149,17 @@ int main(int argc, char** argv) {
     const auto& command = options.command;
     // Offline, only a real eviction opens the file writable.
     const bool writable = command.name == "evict" && !command.dry_run;
+    std::string token;
+    if (options.token_file) {
+        auto read = caustics::config::read_token_file(*options.token_file);
+        if (!read) {
+            std::fprintf(stderr, "caustics-cache: error: %s\n", read.error().message.c_str());
+            return 1;
+        }
+        token = std::move(*read);
+    }
     auto backend = options.db ? caustics::cli::open_db_backend(*options.db, writable)
-                              : caustics::cli::open_server_backend(*options.server);
+                              : caustics::cli::open_server_backend(*options.server, token);
     if (!backend) {
         std::fprintf(stderr, "caustics-cache: error: %s\n", backend.error().message.c_str());
         return 1;

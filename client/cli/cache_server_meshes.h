@@ -1,52 +1,36 @@
 // SPDX-License-Identifier: Apache-2.0
-// Mesh records for `caustics-cache --server`, which caustics.v1 has no call to list: a
-// mesh is seen through the tables that name it. Presence comes from HasMeshes; the
-// triangle count from a verified table's tuple space (InspectTable: object k of the
-// tuple space is the table's mesh_hashes[k], both in specular-object order), the byte
-// count from the canonical grammar (common/scene/mesh_hash.h): 24 + 144 * triangles.
+// The store records `caustics-cache --server` builds from caustics.v1 replies (AdminClient),
+// so that every command prints over the server what it prints offline on the DB file:
+// table rows (TableInfo), mesh rows (ListMeshes, EvictTables' evicted_meshes) and the
+// report of an age-based eviction. Also the server backend's opener with a token.
 #pragma once
 
-#include <cstdint>
-#include <optional>
+#include <memory>
+#include <string>
 #include <vector>
 
-#include "common/util/result.h"
+#include "client/cli/cache_backend.h"
+#include "client/net/admin_client.h"
 #include "server/store/store.h"
 
 namespace caustics::cli {
 
-// What the mesh helpers ask of the server.
-class MeshSource {
-  public:
-    virtual ~MeshSource() = default;
-    // Returns the subset of `hashes` the server has, in the given order.
-    virtual Result<std::vector<scene::MeshHash>> present_meshes(
-        const std::vector<scene::MeshHash>& hashes) = 0;
-    // Returns the triangle count of each object of table `key`'s tuple space (object
-    // order), or nullopt when the table is gone or fails verification.
-    virtual Result<std::optional<std::vector<std::uint32_t>>> object_triangles(
-        const table::TableKey& key) = 0;
-};
+// Returns the store row a TableInfo describes (times in unix seconds).
+store::TableRecord table_row_of(const net::RemoteTableRecord& remote);
 
-// Returns the canonical byte count of a mesh of `triangles` triangles.
-std::uint64_t canonical_mesh_size(std::uint64_t triangles);
+// Returns the store row a MeshInfo describes (created_at in unix seconds).
+store::MeshRecord mesh_row_of(const net::RemoteMeshRecord& remote);
 
-// Returns a record for each hash of `present` (ordered by hash) with triangles and bytes
-// from the first table of `tables` using it whose tuple space can be read; both stay 0
-// (bytes 0 = unknown) when none can. created_at is 0 (not sent by the server). Fails
-// when a call fails.
-Result<std::vector<store::MeshRecord>> describe_meshes(
-    MeshSource& source, const std::vector<scene::MeshHash>& present,
-    const std::vector<store::TableRecord>& tables);
+// Returns what evict_older_than removed, from EvictTables' answer: the evicted tables'
+// rows taken from `before` (a listing made just before the call; a table stored after it
+// has only its key), the meshes and the bytes as the server sent them.
+store::EvictReport evict_report_of(const net::RemoteEvictResult& evicted,
+                                   const std::vector<store::TableRecord>& before);
 
-// Returns the meshes an evict --older-than removed, among `sizes` (present before, with
-// sizes): with `present_after` (a real eviction) those no longer present; without (a dry
-// run) the ones every user table of which (in `before`) is in `evicted`, but only when
-// their bytes and the evicted tables' make up `bytes_freed` exactly (else none: the
-// server also removes meshes no table names, which cannot be seen).
-std::vector<store::MeshRecord> evicted_meshes(
-    const std::vector<store::MeshRecord>& sizes, const std::vector<store::TableRecord>& before,
-    const std::vector<store::TableRecord>& evicted,
-    const std::optional<std::vector<scene::MeshHash>>& present_after, std::uint64_t bytes_freed);
+// Connects to a live caustics-server at HOST:PORT as open_server_backend does, sending
+// `token` (unless empty) as "authorization: Bearer <token>" on every call. Fails as
+// open_server_backend.
+Result<std::unique_ptr<CacheBackend>> open_server_backend(const std::string& address,
+                                                          const std::string& token);
 
 } // namespace caustics::cli

@@ -49,6 +49,8 @@ Common options:
 Options for scripting or debugging:
   --server HOST:PORT   get the tables from a remote cache service (caustics-server);
                        default: the same service embedded, on a local cache DB
+  --token-file PATH    with --server: send the shared secret in PATH (as the server's
+                       --token-file: its first line, at least 16 characters)
   --cache-db PATH      the embedded cache's SQLite file (default
                        $XDG_CACHE_HOME/caustics/cache.db, else ~/.cache/caustics/cache.db)
   --require-server     fail when the cache service cannot deliver the tables, instead of
@@ -105,6 +107,7 @@ const char* gamma_mode_name(table::GammaChoice::Mode mode) {
 
 RenderOptions parse_render_options(int argc, char** argv) {
     RenderOptions o;
+    std::optional<std::string> token_file;
     ArgReader args("caustics-render", k_usage, CAUSTICS_VERSION, argc, argv);
     while (args.next()) {
         args.answer_help_or_version();
@@ -112,7 +115,9 @@ RenderOptions parse_render_options(int argc, char** argv) {
         if (arg == "--out") {
             o.out_path = args.value();
         } else if (arg == "--server") {
-            o.server = args.value();
+            o.server = RemoteService{args.value(), std::nullopt};
+        } else if (arg == "--token-file") {
+            token_file = args.value();
         } else if (arg == "--require-server") {
             o.require_server = true;
         } else if (arg == "--cache-db") {
@@ -166,6 +171,10 @@ RenderOptions parse_render_options(int argc, char** argv) {
     }
     if (o.scene_path.empty())
         args.usage_error("no scene given");
+    if (token_file && !o.server)
+        args.usage_error("--token-file only applies to --server");
+    if (token_file)
+        o.server->token_file = token_file;
     if (o.out_path.empty())
         args.usage_error("--out OUT.exr is required");
     if (o.out_path.size() < 5 || o.out_path.substr(o.out_path.size() - 4) != ".exr")

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "client/cli/render_tables.h"
 #include "client/render/integrator.h"
 #include "client/render/renderer.h"
 #include "common/table/cell_sampler.h"
@@ -15,7 +16,7 @@ namespace caustics::cli {
 struct RenderOptions {
     std::string scene_path;
     std::string out_path;                 // ends in .exr
-    std::optional<std::string> server;    // --server HOST:PORT; absent: embedded cache
+    std::optional<RemoteService> server;  // --server [--token-file]; absent: embedded
     bool require_server = false;          // --require-server: no in-process fallback
     std::optional<std::string> cache_db;  // --cache-db PATH (embedded cache file)
     std::optional<int> spp;               // default: the scene's render.spp

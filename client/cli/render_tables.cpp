@@ -12,6 +12,7 @@
 #include "client/net/table_spec.h"
 #include "common/bounds/table_compute.h"
 #include "common/util/log.h"
+#include "server/config/token_file.h"
 
 namespace caustics::cli {
 namespace {
@@ -97,8 +98,13 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequ
         none.source = "no table needed";
         got = std::move(none);
     } else if (request.server) {
-        what = "server " + *request.server;
-        auto client = net::CacheClient::connect(*request.server);
+        what = "server " + request.server->address;
+        net::ClientOptions options;
+        if (request.server->token_file) {  // a bad file is the caller's error: no fallback
+            CAUSTICS_TRY_ASSIGN(options.token,
+                                config::read_token_file(*request.server->token_file));
+        }
+        auto client = net::CacheClient::connect(request.server->address, options);
         got = fetch(*client, requests, request, what);
     } else {
         const QuietService quiet;

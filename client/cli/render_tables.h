@@ -19,8 +19,14 @@
 
 namespace caustics::cli {
 
+// A remote cache service and how to authenticate to it.
+struct RemoteService {
+    std::string address;                    // --server HOST:PORT
+    std::optional<std::string> token_file;  // --token-file PATH: the shared secret
+};
+
 struct TableRequest {
-    std::optional<std::string> server;    // --server HOST:PORT; absent: embedded
+    std::optional<RemoteService> server;  // --server [--token-file]; absent: embedded
     int threads = 0;                      // 0: all cores
     bool progress = true;                 // progress bars and notes on a terminal
     bool require_server = false;          // --require-server: no in-process fallback
@@ -37,9 +43,10 @@ struct AcquiredTables {
 };
 
 // Returns every table the scene calls for. Fails when the scene's parameters exceed the
-// bounder's limits, and — with require_server — when the service (remote, or embedded:
-// its DB) cannot deliver: io_error for timeouts and connection failures, else the
-// service's error.
+// bounder's limits, when the token file cannot be read or holds no valid token
+// (config::read_token_file), and — with require_server — when the service (remote, or
+// embedded: its DB) cannot deliver: io_error for timeouts and connection failures, else
+// the service's error.
 Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequest& request);
 
 }  // namespace caustics::cli

@@ -6,6 +6,7 @@
 #include "caustics/v1/cache_service.grpc.pb.h"
 #include "client/net/client_impl.h"
 #include "client/net/proto_convert.h"
+#include "common/table/table_io.h"
 
 namespace caustics::net {
 namespace {
@@ -47,6 +48,7 @@ Result<RemoteTableRecord> record_of(const v1::TableInfo& info) {
     r.last_access_unix_ms = info.last_access_unix_ms();
     r.compute_ms = info.compute_ms();
     r.parameters = info.parameters();
+    r.producer = info.producer();
     r.job_id = info.job_id();
     r.error = info.error_message();
     return r;
@@ -64,17 +66,36 @@ Result<std::vector<table::TableKey>> keys_of(
     return keys;
 }
 
+// Returns the records of `list`, or the reason one is malformed.
+Result<std::vector<RemoteMeshRecord>> meshes_of(
+    const google::protobuf::RepeatedPtrField<v1::MeshInfo>& list) {
+    std::vector<RemoteMeshRecord> out;
+    for (const v1::MeshInfo& m : list) {
+        const auto hash = hash_from_bytes(m.mesh_hash());
+        if (!hash)
+            return fail(ErrorCode::io_error, "a mesh hash is not 16 bytes");
+        CAUSTICS_TRY_ASSIGN(auto tables, keys_of(m.table_keys()));
+        out.push_back(RemoteMeshRecord{*hash, m.triangles(), m.bytes(), m.created_unix_ms(),
+                                       std::move(tables)});
+    }
+    return out;
+}
+
 // Runs EvictTables (by keys or by age) and returns its answer; io_error for a reply
-// with a malformed key, otherwise fails as the call does.
+// with a malformed key or hash, otherwise fails as the call does.
 Result<RemoteEvictResult> evict_tables(CacheClient::Impl& impl,
                                        const v1::EvictTablesRequest& request) {
     v1::EvictTablesResponse reply;
     CAUSTICS_TRY(impl.unary("EvictTables", &CacheStub::EvictTables, request, &reply));
     auto evicted = keys_of(reply.evicted_keys());
     auto skipped = keys_of(reply.skipped_keys());  // empty when evicting by age
+    auto meshes = meshes_of(reply.evicted_meshes());  // empty when evicting by keys
     if (!evicted || !skipped)
         return malformed(impl, "EvictTables", "a table key is not 16 bytes");
-    return RemoteEvictResult{std::move(*evicted), std::move(*skipped), reply.bytes_freed()};
+    if (!meshes)
+        return malformed(impl, "EvictTables", meshes.error().message);
+    return RemoteEvictResult{std::move(*evicted), std::move(*skipped), reply.bytes_freed(),
+                             std::move(*meshes)};
 }
 
 }  // namespace
@@ -117,6 +138,16 @@ Result<std::vector<RemoteTableRecord>> AdminClient::list_tables(
         out.push_back(std::move(*record));
     }
     return out;
+}
+
+Result<std::vector<RemoteMeshRecord>> AdminClient::list_meshes() {
+    v1::ListMeshesResponse reply;
+    CAUSTICS_TRY(
+        m_impl->unary("ListMeshes", &CacheStub::ListMeshes, v1::ListMeshesRequest{}, &reply));
+    auto meshes = meshes_of(reply.meshes());
+    if (!meshes)
+        return malformed(*m_impl, "ListMeshes", meshes.error().message);
+    return meshes;
 }
 
 Result<RemoteTableRecord> AdminClient::table_record(const table::TableKey& key) {
@@ -169,6 +200,10 @@ Result<RemoteStats> AdminClient::stats() {
     s.jobs_queued = reply.jobs_queued();
     for (const v1::Counter& c : reply.counters())
         s.counters.push_back(RemoteCounter{c.name(), c.value(), c.description()});
+    s.table_entries = reply.table_entries();
+    s.jobs_unfinished = reply.jobs_unfinished();
+    s.file_bytes = reply.file_bytes();
+    s.schema_version = reply.schema_version();
     return s;
 }
 
@@ -210,6 +245,55 @@ Result<RemoteEvictResult> AdminClient::evict_older_than(std::int64_t age_seconds
     request.set_older_than_seconds(age_seconds);
     request.set_dry_run(dry_run);
     return evict_tables(*m_impl, request);
+}
+
+Result<table::Table> AdminClient::inspect_fetch(const table::TableKey& key) {
+    v1::StreamTableRequest request;
+    request.set_table_key(key_bytes(key));
+    request.set_inspect(true);
+    std::vector<std::uint8_t> bytes;
+    std::string problem;  // set when the bands do not fit together
+    CAUSTICS_TRY(m_impl->with_retries(
+        "StreamTable", m_impl->m_options.stream_timeout,
+        [&](grpc::ClientContext& ctx, bool&) {
+            bytes.clear();
+            std::uint64_t total = 0;
+            std::uint32_t bands = 0;  // announced by the first band
+            std::uint32_t next = 0;
+            auto reader = m_impl->m_stub->StreamTable(&ctx, request);
+            v1::TableBand band;
+            while (problem.empty() && reader->Read(&band)) {
+                if (next == 0) {
+                    bands = band.band_count();
+                    total = band.total_bytes();
+                    if (total > m_impl->m_options.max_table_bytes)
+                        problem = "the server announced " + std::to_string(total) + " bytes";
+                }
+                if (band.band_index() != next || band.band_count() != bands ||
+                    band.total_bytes() != total || band.offset() != bytes.size() ||
+                    band.data().size() > total - bytes.size())
+                    problem = "band " + std::to_string(band.band_index()) + " does not follow";
+                if (!problem.empty()) {
+                    ctx.TryCancel();
+                    break;
+                }
+                bytes.insert(bytes.end(), band.data().begin(), band.data().end());
+                ++next;
+            }
+            const grpc::Status status = reader->Finish();
+            if (status.ok() && problem.empty() && (bands == 0 || next < bands))
+                return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the stream ended early");
+            return problem.empty() ? status : grpc::Status::OK;
+        }));
+    if (!problem.empty())
+        return malformed(*m_impl, "StreamTable", problem);
+    auto table = table::deserialize(bytes);
+    if (!table)
+        return malformed(*m_impl, "StreamTable", "the table does not decode: " +
+                                                     table.error().message);
+    if (table->header().key != key)
+        return malformed(*m_impl, "StreamTable", "the table has another key");
+    return std::move(*table);
 }
 
 }  // namespace caustics::net

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // AdminClient: the cache-maintenance calls of caustics.v1.CacheService (ListTables,
-// GetTableInfo in full, InspectTable, GetStats with every counter, VerifyTable,
-// EvictTables) for `caustics-cache --server`. It runs every call through CacheClient's
+// ListMeshes, GetTableInfo in full, InspectTable, GetStats with every counter and store
+// total, VerifyTable, EvictTables, StreamTable as an inspection read) for
+// `caustics-cache --server`. It runs every call through CacheClient's
 // deadline and retry rule (client_impl.h) and returns plain structs; the worker's calls
 // (HasMeshes, StreamTable) stay in CacheClient, which can share this client's channel.
 // No gRPC header is included here; the channel type is only forward-declared.
@@ -43,8 +44,19 @@ struct RemoteTableRecord {
     std::int64_t last_access_unix_ms = 0;
     double compute_ms = 0.0;
     std::string parameters;  // the text hashed into the key (the store row's params)
+    std::string producer;    // who computed it, e.g. "caustics-server 0.1.0"
+
     std::uint64_t job_id = 0;  // pending only
     std::string error;         // failed only
+};
+
+// A caustics.v1.MeshInfo: one stored mesh.
+struct RemoteMeshRecord {
+    scene::MeshHash hash;
+    std::uint64_t triangles = 0;
+    std::uint64_t bytes = 0;  // canonical byte count
+    std::int64_t created_unix_ms = 0;
+    std::vector<table::TableKey> tables;  // stored tables using it (ListMeshes only)
 };
 
 // InspectTable's answer, less the heat map rows.
@@ -73,6 +85,10 @@ struct RemoteStats {
     std::uint32_t jobs_running = 0;
     std::uint32_t jobs_queued = 0;
     std::vector<RemoteCounter> counters;  // every counter, in the server's order
+    std::uint64_t table_entries = 0;      // entries of all stored tables
+    std::uint64_t jobs_unfinished = 0;    // queued or running job rows in the store
+    std::uint64_t file_bytes = 0;         // the server's DB file
+    std::uint32_t schema_version = 0;     // of the server's DB file
 };
 
 // One VerifyTable result.
@@ -88,6 +104,7 @@ struct RemoteEvictResult {
     std::vector<table::TableKey> evicted;  // (with dry_run: would be)
     std::vector<table::TableKey> skipped;  // unknown keys, or keys with a running job
     std::uint64_t bytes_freed = 0;         // table blobs, plus meshes for older_than
+    std::vector<RemoteMeshRecord> meshes;  // meshes evicted with them (older_than only)
 };
 
 class AdminClient {
@@ -115,6 +132,10 @@ class AdminClient {
     // io_error on transport errors or a malformed reply.
     Result<std::vector<RemoteTableRecord>> list_tables(std::optional<scene::MeshHash> mesh);
 
+    // Returns every stored mesh, ordered by hash, with the tables using it. Fails io_error
+    // on transport errors or a malformed reply.
+    Result<std::vector<RemoteMeshRecord>> list_meshes();
+
     // Returns GetTableInfo's answer in full (state absent when nothing is known).
     Result<RemoteTableRecord> table_record(const table::TableKey& key);
 
@@ -136,6 +157,13 @@ class AdminClient {
 
     // Evicts tables not accessed for `age_seconds` (> 0) and meshes nothing uses.
     Result<RemoteEvictResult> evict_older_than(std::int64_t age_seconds, bool dry_run);
+
+    // Returns the complete table `key` decoded (table_io checks the checksum), read
+    // with StreamTable's inspect flag: the server counts nothing (bytes_served,
+    // tables_served) and leaves its last_access. A dropped stream restarts from band 0.
+    // Fails not_found when the server has no complete table, io_error when the bands
+    // are inconsistent or do not decode.
+    Result<table::Table> inspect_fetch(const table::TableKey& key);
 
     // True once a call failed on a timeout or connection failure after its retries.
     bool failed() const;

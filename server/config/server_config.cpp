@@ -4,9 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
 #include <map>
+
+#include "server/config/token_file.h"
 
 namespace caustics::config {
 namespace {
@@ -229,19 +230,7 @@ Result<void> check_listen_policy(const ServerConfig& c) {
 }
 
 Result<std::string> load_token(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in)
-        return fail(ErrorCode::io_error, path.string() + ": cannot read the token file");
-    std::string line;
-    std::getline(in, line);
-    const auto first = line.find_first_not_of(" \t\r\n");
-    const auto last = line.find_last_not_of(" \t\r\n");
-    const std::string token =
-        first == std::string::npos ? std::string() : line.substr(first, last - first + 1);
-    if (token.size() < 16)
-        return fail(ErrorCode::invalid_argument,
-                    path.string() + ": the token must be at least 16 characters");
-    return token;
+    return read_token_file(path);
 }
 
 }  // namespace caustics::config

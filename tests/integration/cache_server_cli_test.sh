@@ -5,19 +5,22 @@
 #
 # usage: cache_server_cli_test.sh CAUSTICS_CACHE CACHE_FIXTURE CAUSTICS_SERVER SOURCE_DIR
 #
-# 1. caustics-cache-fixture stores the tables of two small scenes (examples/plane mesh;
-#    the second scene's mesh moved, so it has its own hash, 40 days in the past); one
-#    fresh table's blob is damaged with the sqlite3 shell. A copy (ref.db) is the offline
-#    reference; the server runs on the original.
+# 1. caustics-cache-fixture stores the tables of three small scenes (examples/plane mesh;
+#    the second scene's mesh moved, so it has its own hash, 40 days in the past; the
+#    third's moved again, and its table evicted offline, so that its mesh is stored but
+#    unused); one fresh table's blob is damaged with the sqlite3 shell. A copy (ref.db) is
+#    the offline reference; the server runs on the original.
 # 2. ls / show / stats / verify / evict --dry-run (human and --json) over the server
-#    print what --db prints on ref.db (ages, the backend name, the producer and the DB
-#    file line masked: caustics.v1 does not carry them; cache_server_backend.cpp).
+#    print what --db prints on ref.db (ages, the backend name and the DB file size
+#    masked), the unused mesh and the producer included.
 # 3. export --csv equals the offline export; the damaged table is reported unusable and
-#    left in place (listing and exporting change nothing but the served counters).
+#    left in place; exporting counts nothing and leaves last_access (the old table,
+#    exported, is still evicted by age below): listing and exporting change nothing.
 # 4. Real evictions (--older-than, then KEY) print what the same evictions print offline
 #    on a copy, and leave the server's DB equal to that copy (checked after SIGTERM).
 # 5. A refused port, a silent listener (deadline) and a token-protected server: exit 1
-#    with a clear message.
+#    with a clear message without the token or with a wrong or short one; --token-file
+#    with the server's token works.
 # Every check runs; the script exits 1 at the end if any failed.
 set -uo pipefail
 
@@ -56,12 +59,13 @@ run() {
     fi
 }
 expect_in() { if grep -qF -- "$3" "$2"; then pass; else fail "$1: '$3' not in $2: $(head -c 600 "$2")"; fi; }
-# Masks what legitimately differs: ages, the backend name, the producer, the DB file line,
-# and the store's own warnings (printed offline only: there the store runs in-process).
+# Masks what legitimately differs: ages, the backend name, the DB file size (the server
+# writes its counters into its file), and the store's own warnings (printed offline
+# only: there the store runs in-process).
 normalize() {
     sed -E -e 's/[0-9]+[smhdw] ago/N ago/g' -e 's/ +[0-9]+[smhdw]$/ AGE/' \
         -e 's/\((server|db) .*\)$/(BACKEND)/' -e 's/^Statistics \(.*\):$/Statistics:/' \
-        -e '/^producer /d' -e '/^  file  /d' -e '/^caustics: warning: /d' "$1"
+        -e 's/^(  file +)[^,]*,/\1SIZE,/' -e '/^caustics: warning: /d' "$1"
 }
 # same NAME SERVER_OUT OFFLINE_OUT: equal after normalize.
 same() {
@@ -84,30 +88,30 @@ both() {
     same "$name.err" "$name.err" "${name}_db.err"
 }
 cat >compare.py <<'EOF'
-# compare.py SERVER.json OFFLINE.json: equal, except what --server cannot know (producer,
-# a mesh's created_at, the DB file size and schema version) and age_seconds (another
-# "now"); compute_seconds within 1e-9 (sent as milliseconds).
+# compare.py SERVER.json OFFLINE.json: equal, except the DB file size (the server writes
+# its counters into its file) and age_seconds (another "now"); compute_seconds within
+# 1e-9 (sent as milliseconds).
 import json, sys
-IGNORED = {"producer", "age_seconds", "file_bytes", "schema_version"}
-def diff(a, b, path, mesh):
+IGNORED = {"age_seconds", "file_bytes"}
+def diff(a, b, path):
     if isinstance(a, dict) and isinstance(b, dict):
         out = []
         for k in sorted(set(a) | set(b)):
-            if k in IGNORED or (mesh and k == "created_at"):
+            if k in IGNORED:
                 continue
             if k not in a or k not in b:
                 out.append(f"{path}.{k}: only on one side")
             else:
-                out += diff(a[k], b[k], f"{path}.{k}", mesh or k == "meshes")
+                out += diff(a[k], b[k], f"{path}.{k}")
         return out
     if isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             return [f"{path}: {len(a)} vs {len(b)} items"]
-        return [d for i, (x, y) in enumerate(zip(a, b)) for d in diff(x, y, f"{path}[{i}]", mesh)]
+        return [d for i, (x, y) in enumerate(zip(a, b)) for d in diff(x, y, f"{path}[{i}]")]
     if isinstance(a, float) or isinstance(b, float):
         return [] if abs(a - b) <= 1e-9 * max(1.0, abs(b)) else [f"{path}: {a} vs {b}"]
     return [] if a == b else [f"{path}: {a!r} vs {b!r}"]
-problems = diff(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), "$", False)
+problems = diff(json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), "$")
 print("\n".join(problems))
 sys.exit(1 if problems else 0)
 EOF
@@ -159,13 +163,20 @@ write_scene fresh.json '[{"type": "point", "position": [3, 1, 4], "intensity": [
     '[0, 0, 0]'
 write_scene old.json '[{"type": "point", "position": [1, 4, 2], "intensity": [50, 50, 50]}]' \
     '[0, 0.25, 0]'
+write_scene spare.json '[{"type": "point", "position": [1, 4, 2], "intensity": [50, 50, 50]}]' \
+    '[0, 0.5, 0]'
 DB=$WORK/server.db
 "$FIXTURE" fresh.json "$DB" >fixture_fresh.txt || { echo "FAIL: fixture (fresh)" >&2; exit 1; }
 "$FIXTURE" old.json "$DB" --age-days 40 >fixture_old.txt || { echo "FAIL: fixture (old)" >&2; exit 1; }
+"$FIXTURE" spare.json "$DB" >fixture_spare.txt || { echo "FAIL: fixture (spare)" >&2; exit 1; }
 mapfile -t FRESH < <(awk '/^stored/ {print $2}' fixture_fresh.txt)
 OLD=$(awk '/^stored/ {print $2}' fixture_old.txt)
-[[ ${#FRESH[@]} -eq 2 && -n $OLD ]] ||
-    { echo "FAIL: the fixture stored ${#FRESH[@]}+1 tables" >&2; exit 1; }
+SPARE=$(awk '/^stored/ {print $2}' fixture_spare.txt)
+[[ ${#FRESH[@]} -eq 2 && -n $OLD && -n $SPARE ]] ||
+    { echo "FAIL: the fixture stored ${#FRESH[@]}+1+1 tables" >&2; exit 1; }
+# The spare table goes (offline), its mesh stays: stored, and used by no table.
+"$CACHE" --db "$DB" evict "$SPARE" >spare_evict.txt ||
+    { echo "FAIL: offline evict of the spare table" >&2; exit 1; }
 K0=${FRESH[0]} BAD=${FRESH[1]}
 K0_PAYLOAD=$(awk -v k="$K0" '$2 == k {print $11}' fixture_fresh.txt)
 sqlite3 "$DB" "UPDATE payloads SET data = substr(data, 1, 99) ||
@@ -181,22 +192,30 @@ echo "INFO: caustics-server on $ADDR (fresh $K0, damaged $BAD, old $OLD)"
 
 # ---- read-only commands: the same answers as offline ---------------------------------
 both ls 0 ls
-expect_in ls ls.out "3 tables, 2 meshes"
+expect_in ls ls.out "3 tables, 3 meshes"
 expect_in ls ls.out "(server $ADDR)"
+grep -E "^mesh [0-9a-f]{32}  1194 triangles, .*, stored [0-9]+[smhdw] ago, 0 tables\$" ls.out \
+    >/dev/null && pass || fail "ls: the unused mesh's line is missing: $(cat ls.out)"
 grep -E "^  $OLD  R +0 +0 +32 +[0-9]+ .* +40d\$" ls.out >/dev/null && pass ||
     fail "ls: the old table's line (light 0, res 32, age 40d) is missing: $(cat ls.out)"
 both ls_json 0 ls --json
 json_check ls_json ls_json.out "all(m['stored'] and m['triangles'] > 0 for m in j['meshes'])"
+json_check ls_json ls_json.out "sorted(len(m['tables']) for m in j['meshes']) == [0, 1, 2]"
 both show 0 show "$K0"
-expect_in show show.out "producer        unknown (not sent by the server)"
+expect_in show show.out "producer        caustics-cache-fixture"
 both show_prefix 0 show "${K0:0:8}"
 both show_json 0 show "$K0" --json
 both show_unknown 1 show 0123456789abcdef0123456789abcdef
 expect_in show_unknown show_unknown.err "caustics-cache: error: no table"
 both stats 0 stats
+expect_in stats stats.out ", schema version 1"
+grep -E "^  file +[1-9][0-9.]* [KMG]?i?B, schema" stats.out >/dev/null && pass ||
+    fail "stats: the server's DB file size is missing: $(cat stats.out)"
 both stats_json 0 stats --json
 json_check stats_json stats_json.out \
-    "j['store']['tables'] == 3 and j['store']['meshes'] == 2 and j['counters']['table_computed'] == 3"
+    "j['store']['tables'] == 3 and j['store']['meshes'] == 3 and j['counters']['table_computed'] == 4"
+json_check stats_json stats_json.out \
+    "j['store']['file_bytes'] > 0 and j['store']['schema_version'] == 1 and j['store']['table_entries'] > 0"
 both verify 1 verify
 expect_in verify verify.out "BAD   $BAD  checksum_mismatch"
 expect_in verify verify.out "3 tables verified: 2 ok, 1 bad"
@@ -214,16 +233,24 @@ run export 0 --server "$ADDR" export "$K0" --csv server.csv
 run export_db 0 --db "$REF" export "$K0" --csv offline.csv
 cmp -s server.csv offline.csv && pass || fail "export: the CSV files differ"
 expect_in export export.out "wrote $(($(wc -l <offline.csv) - 1)) entries of table $K0"
+# The old table too: an export is no use, so evict --older-than 30d still takes it below.
+run export_old 0 --server "$ADDR" export "${OLD:0:8}" --csv server_old.csv
+run export_old_db 0 --db "$REF" export "${OLD:0:8}" --csv offline_old.csv
+cmp -s server_old.csv offline_old.csv && pass || fail "export_old: the CSV files differ"
 both export_bad 1 export "$BAD" --csv bad.csv
 expect_in export_bad export_bad.err "no usable table $BAD"
 [[ ! -e bad.csv ]] && pass || fail "export_bad: left a CSV behind"
-# Nothing above evicted or counted anything but the one served table.
+# Nothing above evicted, counted or touched anything (exports are inspection reads).
 run stats_served 0 --server "$ADDR" stats --json
 c="j['counters']"
 json_check stats_served stats_served.out \
-    "$c['bytes_served'] == $K0_PAYLOAD and $c['tables_served'] == 1"
+    "$c['bytes_served'] == 0 and $c['tables_served'] == 0 and $c['table_hit'] == 0"
 json_check stats_served stats_served.out \
-    "$c['store_corrupt_entry'] == 0 and $c['table_evicted'] == 0 and j['store']['tables'] == 3"
+    "$c['store_corrupt_entry'] == 0 and $c['table_evicted'] == 1 and j['store']['tables'] == 3"
+run show_old_after 0 --server "$ADDR" show "$OLD" --json
+run show_old_db 0 --db "$REF" show "$OLD" --json
+json_check show_old_after show_old_after.out \
+    "j['last_access'] == json.load(open('show_old_db.out'))['last_access']"
 
 # ---- real evictions, mirrored offline on a copy --------------------------------------
 [[ $(sha256sum "$REF" | cut -d' ' -f1) == "$REF_SUM" ]] && pass || fail "ref.db changed"
@@ -247,7 +274,7 @@ run ls_mirror 0 --db mirror.db ls
 same ls_mirror ls_after_db.out ls_mirror.out
 run stats_after_db 0 --db "$DB" stats --json
 json_check stats_after_db stats_after_db.out \
-    "$c['table_evicted'] == 2 and $c['mesh_evicted'] == 1 and j['store']['tables'] == 1"
+    "$c['table_evicted'] == 3 and $c['mesh_evicted'] == 1 and j['store']['tables'] == 1"
 
 # ---- unreachable servers -------------------------------------------------------------
 ms() { echo $(($(date +%s%N) / 1000000)); }
@@ -267,9 +294,21 @@ echo "INFO: silent listener: exit after $(($(ms) - t0)) ms (connect deadline 500
 expect_in silent silent.err "cannot connect to server 127.0.0.1:$(cat silent.port) within 5000 ms"
 kill "$silent_pid" && wait "$silent_pid" 2>/dev/null
 printf 'a-token-of-at-least-16-chars\n' >token
+printf '  another-token-16-chars-long \n' >wrong_token
+printf 'short\n' >short_token
 start_server token --db "$WORK/token.db" --token-file token
 run token 1 --server "127.0.0.1:$PORT" ls
 expect_in token token.err "UNAUTHENTICATED"
+run token_wrong 1 --server "127.0.0.1:$PORT" --token-file wrong_token ls
+expect_in token_wrong token_wrong.err "UNAUTHENTICATED"
+run token_short 1 --server "127.0.0.1:$PORT" --token-file short_token ls
+expect_in token_short token_short.err "short_token: the token must be at least 16 characters"
+run token_missing 1 --server "127.0.0.1:$PORT" --token-file no_such_file ls
+expect_in token_missing token_missing.err "no_such_file: cannot read the token file"
+run token_db 2 --db "$REF" --token-file token ls
+expect_in token_db token_db.err "--token-file only applies to --server"
+run token_ok 0 --server "127.0.0.1:$PORT" --token-file token stats --json
+json_check token_ok token_ok.out "j['store']['tables'] == 0 and j['store']['schema_version'] == 1"
 stop_server token
 
 echo "cache_server_cli: $checks checks, $failures failed"

@@ -4,7 +4,8 @@
 # cache (default location under $XDG_CACHE_HOME, and --cache-db), then a caustics-server
 # process on an ephemeral 127.0.0.1 port: first render computes, a re-render with another
 # camera and spp is a hit (the server's counters, read with caustics-cache --db), and once
-# the server is gone: fallback to in-process computation, or --require-server failing.
+# the server is gone: fallback to in-process computation, or --require-server failing;
+# last a server with --token-file: --token-file with its token works, none is refused.
 # usage: worker_render_test.sh CAUSTICS-RENDER CAUSTICS-SERVER CAUSTICS-CACHE MESH_DIR
 set -u
 render=$(realpath "$1") server=$(realpath "$2") cache=$(realpath "$3") meshes=$(realpath "$4")
@@ -90,9 +91,38 @@ check "--require-server without the server: exit 1" test $rc -eq 1
 check "--require-server: clear message" grep -q "error: cannot connect to server 127.0.0.1:$port.*--require-server" f2.err
 check "--require-server: no output file" test ! -e f2.exr
 
+# 4. A token-protected server: the same token file on both sides.
+printf 'a-token-of-at-least-16-chars\n' >token
+printf 'short\n' >short_token
+"$server" --listen 127.0.0.1:0 --port-file "$tmp/tport" --db "$tmp/token.db" --threads 2 \
+    --token-file token >token_server.log 2>&1 &
+server_pid=$!
+for _ in $(seq 1 200); do [ -s "$tmp/tport" ] && break; sleep 0.05; done
+tport=$(cat "$tmp/tport" 2>/dev/null)
+check "token server started" test -n "$tport"
+"$render" a.json --out t1.exr --server "127.0.0.1:$tport" --token-file token --threads 2 \
+    --require-server >t1.out 2>t1.err
+check "--token-file: the render computes on the server" \
+    grep -q "server 127.0.0.1:$tport: 0 cached, 1 computed, 1 meshes uploaded" t1.out
+"$render" a.json --out t2.exr --server "127.0.0.1:$tport" --require-server -q >t2.out 2>t2.err
+rc=$?
+check "no token: exit 1, UNAUTHENTICATED" bash -c "test $rc -eq 1 && grep -q UNAUTHENTICATED t2.err"
+"$render" a.json --out t3.exr --server "127.0.0.1:$tport" --token-file short_token -q \
+    >t3.out 2>t3.err
+rc=$?
+check "short token file: exit 1, says why, no output" bash -c \
+    "test $rc -eq 1 && grep -q 'short_token: the token must be at least 16 characters' t3.err && test ! -e t3.exr"
+"$render" a.json --out t4.exr --token-file token -q >t4.out 2>t4.err
+rc=$?
+check "--token-file without --server: usage error" bash -c \
+    "test $rc -eq 2 && grep -q -- '--token-file only applies to --server' t4.err"
+kill -TERM "$server_pid"; wait "$server_pid"; server_pid=""
+check "token server counters: 1 miss, 1 computed" test \
+    "$(counter token.db table_miss)/$(counter token.db table_computed)" = 1/1
+
 if [ $failures -ne 0 ]; then
     echo "$failures check(s) failed; outputs:"
-    for f in *.out *.err server.log; do echo "== $f"; cat "$f"; done
+    for f in *.out *.err server.log token_server.log; do echo "== $f"; cat "$f"; done
     exit 1
 fi
 echo "all checks passed"
