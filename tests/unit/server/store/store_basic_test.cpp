@@ -200,6 +200,27 @@ TEST(SqliteStore, ServeReadsTouchLastAccessAtMostOncePerMinute) {
     EXPECT_EQ(store->find_table(t.header().key).value()->created_at, t0);
 }
 
+TEST(SqliteStore, TouchTableMovesLastAccessAtMostOncePerMinute) {
+    TempDir dir;
+    FakeClock clock;
+    auto store = testing::open_store(dir / "cache.db", &clock);
+    const auto t = testing::random_table(4, scene::Chain::R, 200);
+    testing::put(*store, t);
+    const TableKey key = t.header().key;
+    const std::int64_t t0 = clock.now->load();
+    clock.advance(k_touch_interval_seconds);  // not older than a minute yet
+    EXPECT_TRUE(store->touch_table(key).value());
+    EXPECT_EQ(store->find_table(key).value()->last_access, t0);
+    clock.advance(1);
+    EXPECT_TRUE(store->touch_table(key).value());
+    EXPECT_EQ(store->find_table(key).value()->last_access, t0 + k_touch_interval_seconds + 1);
+    EXPECT_EQ(store->find_table(key).value()->created_at, t0);
+    TableKey other = key;
+    other[0] ^= 0xff;
+    EXPECT_FALSE(store->touch_table(other).value());  // no such table
+    EXPECT_FALSE(store->find_table(other).value());
+}
+
 TEST(SqliteStore, StatisticsPersistAndZero) {
     TempDir dir;
     {

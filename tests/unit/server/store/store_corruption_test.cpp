@@ -244,6 +244,7 @@ TEST(StoreReadOnly, RefusesEveryWriteAndStillReads) {
     EXPECT_FALSE(ro->put_mesh(mesh.hash, mesh.bytes));
     EXPECT_FALSE(ro->put_table(make_table_record(t, {}, "x", 0), table::serialize(t)));
     EXPECT_FALSE(ro->evict_table(t.header().key));
+    EXPECT_FALSE(ro->touch_table(t.header().key));
     EXPECT_FALSE(ro->evict_older_than(0, false));
     EXPECT_TRUE(ro->evict_older_than(0, true));  // a dry run only reads
     EXPECT_FALSE(ro->add_stat(Statistic::table_hit, 1));
