@@ -4,4 +4,5 @@ target_sources(caustics_server_lib PRIVATE
   mesh_codec.cpp
   scene_slice.cpp
   scheduler.cpp
+  scheduler_status.cpp
   slice_scene.cpp)

@@ -1,4 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
+// Scheduler: the queue (recover, submit, stop), the dispatcher threads and a job's run;
+// snapshots, waiting and progress are in scheduler_status.cpp.
 #include "server/jobs/scheduler.h"
 
 #include <algorithm>
@@ -10,51 +12,15 @@
 #include "common/bounds/table_compute.h"
 #include "common/table/table_io.h"
 #include "common/util/log.h"
+#include "server/jobs/scheduler_job.h"
 #include "server/jobs/slice_scene.h"
 
 namespace caustics::jobs {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// Progress ticks wake the job's watchers at most this often.
-constexpr std::chrono::milliseconds k_progress_notify_interval{100};
-
-double ms_since(Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
+using Clock = SchedulerClock;
 
 }  // namespace
-
-struct Scheduler::Job {
-    std::uint64_t id = 0;
-    TableKey key{};
-    SliceSpec slice;
-    std::shared_ptr<const scene::Scene> scene;  // null for recovered jobs until they run
-    JobPhase phase = JobPhase::queued;
-    std::atomic<std::uint64_t> done{0};
-    std::uint64_t total = 0;
-    // Steady-clock ticks after which the next progress write to the store is due; a
-    // bounder thread claims a write by advancing it (compare-exchange).
-    std::atomic<Clock::rep> next_progress_write{0};
-    // The same for the next wake-up of the watchers (WatchJob) on a progress tick.
-    std::atomic<Clock::rep> next_progress_notify{0};
-    std::string error;
-    Clock::time_point started{};
-    double final_ms = 0.0;  // elapsed when it ended
-    std::uint64_t version = 0;
-};
-
-std::string_view job_phase_name(JobPhase phase) {
-    switch (phase) {
-    case JobPhase::queued: return "queued";
-    case JobPhase::running: return "running";
-    case JobPhase::succeeded: return "succeeded";
-    case JobPhase::failed: return "failed";
-    case JobPhase::interrupted: return "interrupted";
-    }
-    return "unknown";
-}
 
 Scheduler::Scheduler(store::Store& store, SchedulerOptions options)
     : m_store(store), m_options(std::move(options)) {
@@ -135,68 +101,6 @@ Result<Submission> Scheduler::submit(const TableKey& key, const SliceSpec& slice
                           m_queue.size() - 1));
     m_changed.notify_all();
     return Submission{Submission::Kind::queued, job->id};
-}
-
-JobStatus Scheduler::snapshot(const Job& job) const {
-    JobStatus s;
-    s.id = job.id;
-    s.key = job.key;
-    s.phase = job.phase;
-    s.triangles_done = job.done.load(std::memory_order_relaxed);
-    s.triangles_total = job.total;
-    s.error = job.error;
-    if (job.phase == JobPhase::running)
-        s.elapsed_ms = ms_since(job.started);
-    else if (is_terminal(job.phase))
-        s.elapsed_ms = job.final_ms;
-    if (job.phase == JobPhase::queued) {
-        const auto it = std::find_if(m_queue.begin(), m_queue.end(),
-                                     [&](const auto& q) { return q.get() == &job; });
-        s.queue_position = static_cast<std::uint32_t>(it - m_queue.begin());
-    }
-    // Both terms only grow, so the sum changes whenever either does.
-    s.version = job.version + s.triangles_done;
-    return s;
-}
-
-std::optional<JobStatus> Scheduler::status(std::uint64_t id) const {
-    std::lock_guard<std::mutex> lock(m_mutex);
-    const auto it = m_jobs.find(id);
-    if (it == m_jobs.end())
-        return std::nullopt;
-    return snapshot(*it->second);
-}
-
-std::optional<JobStatus> Scheduler::status_of_key(const TableKey& key) const {
-    std::lock_guard<std::mutex> lock(m_mutex);
-    const auto it = m_by_key.find(key);
-    if (it == m_by_key.end())
-        return std::nullopt;
-    return snapshot(*it->second);
-}
-
-std::optional<JobStatus> Scheduler::wait_for_change(std::uint64_t id,
-                                                    std::uint64_t seen_version,
-                                                    std::chrono::milliseconds timeout) const {
-    std::unique_lock<std::mutex> lock(m_mutex);
-    const auto it = m_jobs.find(id);
-    if (it == m_jobs.end())
-        return std::nullopt;
-    const std::shared_ptr<Job> job = it->second;
-    // Progress ticks notify at most every k_progress_notify_interval, without the mutex:
-    // a wake-up lost that way is made up for by the timeout.
-    m_changed.wait_for(lock, timeout, [&] { return snapshot(*job).version != seen_version; });
-    return snapshot(*job);
-}
-
-std::size_t Scheduler::running() const {
-    std::lock_guard<std::mutex> lock(m_mutex);
-    return m_running;
-}
-
-std::size_t Scheduler::queued() const {
-    std::lock_guard<std::mutex> lock(m_mutex);
-    return m_queue.size();
 }
 
 void Scheduler::stop_dispatch() {
@@ -313,35 +217,6 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms)", key,
                           table->entry_count(), payload.size(), report.seconds * 1000.0));
     finish(job, JobPhase::succeeded, "");
-}
-
-void Scheduler::on_triangles_done(Job& job, std::uint64_t done) {
-    // Triangles done, kept monotone (`done` values may arrive out of order).
-    std::uint64_t seen = job.done.load(std::memory_order_relaxed);
-    while (done > seen && !job.done.compare_exchange_weak(seen, done)) {
-    }
-    const Clock::rep now = Clock::now().time_since_epoch().count();
-    // Returns true for the one thread that finds `due` passed and moves it `interval` on.
-    const auto claim = [now](std::atomic<Clock::rep>& due, Clock::duration interval) {
-        Clock::rep at = due.load(std::memory_order_relaxed);
-        return now >= at && due.compare_exchange_strong(at, now + interval.count());
-    };
-    if (claim(job.next_progress_notify, k_progress_notify_interval))
-        m_changed.notify_all();
-    if (claim(job.next_progress_write, m_options.progress_write_interval))
-        write_progress(job);  // this thread won the write; the others go on bounding
-}
-
-void Scheduler::write_progress(Job& job) {
-    const std::uint64_t done = job.done.load(std::memory_order_relaxed);
-    if (job.total == 0)
-        return;
-    std::lock_guard<std::mutex> lock(m_write_mutex);
-    if (m_abandoned)
-        return;  // shutting down past the grace period: the store is not ours any more
-    const double fraction = static_cast<double>(done) / static_cast<double>(job.total);
-    if (auto r = m_store.set_job_progress(job.key, fraction); !r)
-        log::debug(fmt::format("job {}: progress not recorded: {}", job.id, r.error().message));
 }
 
 void Scheduler::finish(const std::shared_ptr<Job>& job, JobPhase phase, std::string error) {

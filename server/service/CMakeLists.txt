@@ -2,6 +2,7 @@
 # gRPC handlers (proto <-> domain), the domain core they call, and the server host.
 target_sources(caustics_server_lib PRIVATE
   cache_core.cpp
+  cache_core_admin.cpp
   convert.cpp
   service_admin.cpp
   service_host.cpp

@@ -31,6 +31,10 @@ struct CoreOptions {
     std::size_t payload_cache_bytes = std::size_t{512} << 20;
     // A cached payload is re-read (re-verified, last_access touched) after this long.
     std::chrono::seconds payload_cache_ttl{30};
+    // A hit served from the cache records the use (store::touch_table) at most this often
+    // per table; within it, the last_access written (or found recent) still holds to the
+    // second. 0 checks on every hit (tests whose store clock jumps).
+    std::chrono::milliseconds touch_check_interval{1000};
 };
 
 // What RequestPrecompute found or started.
@@ -147,6 +151,7 @@ class CacheCore {
     struct CacheEntry {
         Payload payload;
         std::chrono::steady_clock::time_point loaded;
+        std::chrono::steady_clock::time_point touch_checked;  // last touch_table call
     };
     void drop_cached(const TableKey& key);
 

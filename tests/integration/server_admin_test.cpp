@@ -33,7 +33,8 @@ std::uint64_t counter(const v1::GetStatsResponse& s, const std::string& name) {
 }
 
 // A server whose store reads `*now` as its clock, and keeps payloads in memory for an
-// hour (so that every hit after the first read comes from memory).
+// hour (so that every hit after the first read comes from memory), each hit checking
+// whether the table's last_access is due (the clock jumps between hits).
 struct ClockedServer {
     std::shared_ptr<std::atomic<std::int64_t>> now =
         std::make_shared<std::atomic<std::int64_t>>(k_t0);
@@ -43,6 +44,7 @@ struct ClockedServer {
     explicit ClockedServer(std::string producer = "caustics-server") {
         service::CoreOptions core;
         core.payload_cache_ttl = std::chrono::seconds(3600);
+        core.touch_check_interval = std::chrono::milliseconds(0);
         core.scheduler.producer = std::move(producer);
         store::OpenOptions open;
         open.clock = [clock = now] { return clock->load(); };
