@@ -3,10 +3,11 @@
 # Installs the Debian 12 packages the project needs, then configures and builds it.
 #   ./deploy/setup.sh [--no-install] [--build-dir DIR] [--build-type TYPE]
 #                     [--sanitize address,undefined] [--compiler g++|clang++] [--jobs N]
+#                     [--target T]...   (build only these targets; default: everything)
 # Run as root (or with sudo available) for the apt step; --no-install skips it.
 set -euo pipefail
 
-usage() { sed -n '3,6p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '3,7p' "$0" | sed 's/^# \{0,1\}//'; }
 
 install=1
 build_dir=build
@@ -14,6 +15,7 @@ build_type=RelWithDebInfo
 sanitize=""
 compiler=""
 jobs=$(nproc)
+targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-install) install=0 ;;
@@ -22,6 +24,7 @@ while [ $# -gt 0 ]; do
     --sanitize) sanitize=$2; shift ;;
     --compiler) compiler=$2; shift ;;
     --jobs) jobs=$2; shift ;;
+    --target) targets+=(--target "$2"); shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "setup.sh: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -59,5 +62,5 @@ cmake_args=(-S . -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type")
 echo "setup.sh: configuring $build_dir ($build_type${sanitize:+, sanitize=$sanitize})"
 cmake "${cmake_args[@]}"
 echo "setup.sh: building with $jobs jobs"
-cmake --build "$build_dir" --parallel "$jobs"
+cmake --build "$build_dir" --parallel "$jobs" "${targets[@]}"
 echo "setup.sh: done. Run the tests with: ctest --test-dir $build_dir --output-on-failure"

@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 # One test binary per folder of common/ (tests mirror the source tree).
 
+# caustics_unit_tests: builds every unit-test binary and nothing else (the CI sanitizer
+# pass builds only this target, then runs `ctest -L unit`).
+add_custom_target(caustics_unit_tests)
+
 # caustics_add_unit_test(NAME src...): a GoogleTest binary linked to caustics_common,
 # registered per test case with the label "unit".
 function(caustics_add_unit_test name)
@@ -10,6 +14,7 @@ function(caustics_add_unit_test name)
     CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes"
     CAUSTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  add_dependencies(caustics_unit_tests ${name})
 endfunction()
 
 add_subdirectory(common/math)
