@@ -33,3 +33,7 @@ add_executable(caustics-cache cli/cache_main.cpp cli/cache_commands.cpp cli/cach
 target_link_libraries(caustics-cache PRIVATE caustics_cli_args caustics_store
   caustics_net_admin caustics_common nlohmann_json::nlohmann_json caustics_warnings)
 target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")
+
+# caustics-merge: sums the tile EXRs of one render into the frame (README "Tiles").
+add_executable(caustics-merge cli/merge_main.cpp)
+target_link_libraries(caustics-merge PRIVATE caustics_image caustics_warnings)

@@ -79,3 +79,11 @@ add_test(NAME render_cli
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-imgdiff>
           ${CAUSTICS_SHARED_DIR}/scenes/meshes)
 set_tests_properties(render_cli PROPERTIES LABELS integration TIMEOUT 300)
+
+# caustics-merge: tile parts sum to the whole render; incomplete, repeated or mixed parts
+# are refused.
+add_test(NAME merge_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/merge_cli_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-merge>
+          $<TARGET_FILE:caustics-imgdiff> ${CAUSTICS_SHARED_DIR}/scenes/meshes)
+set_tests_properties(merge_cli PROPERTIES LABELS integration TIMEOUT 300)
