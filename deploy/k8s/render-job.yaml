@@ -68,8 +68,8 @@ spec:
           type: RuntimeDefault
       containers:
         - name: caustics-render
-          # There is no worker image yet (deploy/Dockerfile builds caustics-server only):
-          # an image with /usr/local/bin/caustics-render and its runtime libraries.
+          # Built by deploy/Dockerfile.worker (caustics-render + caustics-merge; not built
+          # in this project's CI, which has no Docker daemon).
           image: caustics-render:latest
           imagePullPolicy: IfNotPresent
           command: ["/usr/local/bin/caustics-render"]
