@@ -24,16 +24,8 @@ JobRecord read_job_row(const sqlite::Statement& stmt) {
 }
 
 Result<std::vector<MeshHash>> read_job_meshes(sqlite::Connection& db, const TableKey& key) {
-    CAUSTICS_TRY_ASSIGN(auto stmt, db.prepare("SELECT mesh_hash FROM job_meshes WHERE "
-                                              "job_key = ? ORDER BY position"));
-    stmt.bind_blob(1, key);
-    std::vector<MeshHash> out;
-    for (;;) {
-        CAUSTICS_TRY_ASSIGN(const bool row, stmt.step());
-        if (!row)
-            return out;
-        out.push_back(MeshHash{stmt.column_hash(0)});
-    }
+    return read_mesh_links(
+        db, "SELECT mesh_hash FROM job_meshes WHERE job_key = ? ORDER BY position", key);
 }
 
 // Returns the jobs selected by `sql` (k_select_jobs + a condition), with their meshes.

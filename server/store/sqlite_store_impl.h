@@ -92,6 +92,11 @@ inline constexpr const char* k_table_columns =
 // starting at `first`), without mesh hashes.
 TableRecord read_table_row(const sqlite::Statement& stmt, int first = 0);
 
+// Returns the mesh hashes that `sql` (one `mesh_hash` column, one `?` for the key, ordered
+// by position) selects for `key`.
+Result<std::vector<MeshHash>> read_mesh_links(sqlite::Connection& db, const char* sql,
+                                              const TableKey& key);
+
 // Returns the mesh hashes of the table `key`, in position order.
 Result<std::vector<MeshHash>> read_table_meshes(sqlite::Connection& db, const TableKey& key);
 

@@ -70,9 +70,9 @@ TableRecord read_table_row(const sqlite::Statement& stmt, int first) {
     return r;
 }
 
-Result<std::vector<MeshHash>> read_table_meshes(sqlite::Connection& db, const TableKey& key) {
-    CAUSTICS_TRY_ASSIGN(auto stmt, db.prepare("SELECT mesh_hash FROM table_meshes WHERE "
-                                              "table_key = ? ORDER BY position"));
+Result<std::vector<MeshHash>> read_mesh_links(sqlite::Connection& db, const char* sql,
+                                              const TableKey& key) {
+    CAUSTICS_TRY_ASSIGN(auto stmt, db.prepare(sql));
     stmt.bind_blob(1, key);
     std::vector<MeshHash> out;
     for (;;) {
@@ -81,6 +81,11 @@ Result<std::vector<MeshHash>> read_table_meshes(sqlite::Connection& db, const Ta
             return out;
         out.push_back(MeshHash{stmt.column_hash(0)});
     }
+}
+
+Result<std::vector<MeshHash>> read_table_meshes(sqlite::Connection& db, const TableKey& key) {
+    return read_mesh_links(
+        db, "SELECT mesh_hash FROM table_meshes WHERE table_key = ? ORDER BY position", key);
 }
 
 Result<std::optional<TableRecord>> load_table_row(sqlite::Connection& db, const TableKey& key) {
