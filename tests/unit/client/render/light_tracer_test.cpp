@@ -25,6 +25,7 @@ namespace {
 using testing_scenes::CellStats;
 using testing_scenes::gauss_cell_mean;
 using testing_scenes::load_scene_text;
+using testing_scenes::mirror_scene;
 
 // Traces `photons` photons of light 0 in batches of 4096 (SampleRng streams = batch) and
 // accumulates per-cell sums of the estimator terms X_k = Phi_k / A_cell of receiver 0.
@@ -50,30 +51,6 @@ CellStats trace_cells(const LightTracer& lt, const scene::Scene& sc, std::uint64
     EXPECT_EQ(counters.emitted, photons);
     stats.photons = photons;
     return stats;
-}
-
-// Floor y = 0 (2 x 2, normal +y), a large gold mirror y = 0.6 facing down, the light
-// between them and off-centre, so that incidence reaches 65 degrees (gold's blue
-// reflectance there is 21% above normal incidence).
-std::string mirror_scene(bool floor_faces_up, bool two_sided, const char* effects) {
-    const char* floor_quad = floor_faces_up
-                                 ? R"("origin": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2])"
-                                 : R"("origin": [-1, 0, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2])";
-    return std::string(R"({
-  "format": "caustics-scene/1",
-  "lights": [{"type": "point", "position": [0.9, 0.3, 0.2], "intensity": [5, 4, 3]}],
-  "materials": {
-    "gold": {"type": "conductor", "eta": [0.143, 0.375, 1.442], "k": [3.982, 2.385, 1.603]},
-    "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}
-  },
-  "objects": [
-    {"quad": {"origin": [-4, 0.6, -4], "edge_u": [8, 0, 0], "edge_v": [0, 0, 8]},
-     "material": "gold"},
-    {"quad": {)") + floor_quad + R"(}, "material": "floor", "receiver": true,
-     "two_sided": )" + (two_sided ? "true" : "false") + R"(}
-  ],
-  "caustics": {"effects": )" + effects + R"(, "grid_resolution": 8}
-})";
 }
 
 TEST(LightTracer, FlatMirrorMatchesMirroredLightPerChannel) {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// Helpers shared by the light tracer and renderer tests: scenes from JSON text, per-cell
-// estimator sums, Gauss-Legendre cell means of closed forms, and the z-test that
-// compares them (Bonferroni per cell and channel, plus a chi-square over cells).
+// Helpers shared by the light tracer and renderer tests: scenes from JSON text (and the
+// flat-mirror scene both use), per-cell estimator sums, Gauss-Legendre cell means of
+// closed forms, and the z-test that compares them (Bonferroni per cell and channel, plus
+// a chi-square over cells).
 #pragma once
 
 #include <gtest/gtest.h>
@@ -25,6 +26,30 @@ inline scene::Scene load_scene_text(const std::string& json,
     auto s = scene::parse_scene(json, base_dir, "test.json");
     EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
     return s ? std::move(*s) : scene::Scene{};
+}
+
+// Floor y = 0 (2 x 2, normal +y), a large gold mirror y = 0.6 facing down, the light
+// between them and off-centre, so that incidence reaches 65 degrees (gold's blue
+// reflectance there is 21% above normal incidence).
+inline std::string mirror_scene(bool floor_faces_up, bool two_sided, const char* effects) {
+    const char* floor_quad = floor_faces_up
+                                 ? R"("origin": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2])"
+                                 : R"("origin": [-1, 0, -1], "edge_u": [2, 0, 0], "edge_v": [0, 0, 2])";
+    return std::string(R"({
+  "format": "caustics-scene/1",
+  "lights": [{"type": "point", "position": [0.9, 0.3, 0.2], "intensity": [5, 4, 3]}],
+  "materials": {
+    "gold": {"type": "conductor", "eta": [0.143, 0.375, 1.442], "k": [3.982, 2.385, 1.603]},
+    "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}
+  },
+  "objects": [
+    {"quad": {"origin": [-4, 0.6, -4], "edge_u": [8, 0, 0], "edge_v": [0, 0, 8]},
+     "material": "gold"},
+    {"quad": {)") + floor_quad + R"(}, "material": "floor", "receiver": true,
+     "two_sided": )" + (two_sided ? "true" : "false") + R"(}
+  ],
+  "caustics": {"effects": )" + effects + R"(, "grid_resolution": 8}
+})";
 }
 
 // Sums of independent estimator terms per cell: mean = sum, Var(mean) = sum2 - sum^2 / N

@@ -218,21 +218,7 @@ TEST(RendererModes, CameraImageOfBoundedEqualsLightTracerSplats) {
 TEST(RendererPhotons, FlatMirrorMapMatchesClosedForm) {
     // The light tracer test's flat gold mirror, through the renderer's cell deposits
     // (flux / (N A_cell)) and its variance over passes.
-    const scene::Scene sc = ts::load_scene_text(R"({
-  "format": "caustics-scene/1",
-  "lights": [{"type": "point", "position": [0.9, 0.3, 0.2], "intensity": [5, 4, 3]}],
-  "materials": {
-    "gold": {"type": "conductor", "eta": [0.143, 0.375, 1.442], "k": [3.982, 2.385, 1.603]},
-    "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}
-  },
-  "objects": [
-    {"quad": {"origin": [-4, 0.6, -4], "edge_u": [8, 0, 0], "edge_v": [0, 0, 8]},
-     "material": "gold"},
-    {"quad": {"origin": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2]},
-     "material": "floor", "receiver": true}
-  ],
-  "caustics": {"effects": "auto", "grid_resolution": 8}
-})");
+    const scene::Scene sc = ts::load_scene_text(ts::mirror_scene(true, false, "\"auto\""));
     auto embree = EmbreeScene::build(sc);
     ASSERT_TRUE(embree);
     auto lt = LightTracer::create(sc, *embree, covered_chains(sc));
