@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-set(CAUSTICS_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH
-  "The team's shared/ folder (test meshes live in scenes/meshes)")
+# Every test finds its data inside the repository: the vendored test meshes
+# (tests/data/README.md says where each comes from). Nothing outside the checkout is read.
+set(CAUSTICS_TEST_MESHES_DIR "${PROJECT_SOURCE_DIR}/tests/data/meshes")
 find_package(GTest CONFIG REQUIRED)
 include(GoogleTest)
 add_subdirectory(support)

@@ -27,5 +27,5 @@ set_tests_properties(fetch_bench_smoke PROPERTIES LABELS "bench;smoke")
 add_test(NAME accuracy_time_smoke
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_time.py --quick
           --build ${PROJECT_BINARY_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/perf-smoke
-          --shared ${CAUSTICS_SHARED_DIR})
+          --meshes ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(accuracy_time_smoke PROPERTIES LABELS "bench;smoke")

@@ -282,7 +282,8 @@ def main():
     parser.add_argument("--quick", action="store_true", help="tiny CI smoke version")
     parser.add_argument("--reuse", action="store_true",
                         help="keep renders already in the work folder (resume, re-plot)")
-    parser.add_argument("--shared", default=root.parent / "shared")
+    parser.add_argument("--meshes", default=root / "tests" / "data" / "meshes",
+                        help="folder of the test meshes (default: tests/data/meshes)")
     args = parser.parse_args()
 
     out = Path(args.out)
@@ -297,7 +298,7 @@ def main():
     gammas = [1, 10, 100, 1000, 10000]
     sweeps = {"alpha": [1.5, 2.0, 4.0, 8.0], "sigma": [1e-5, 1e-4, 1e-3, 1e-2],
               "min_box": [1e-5, 1e-4, 1e-3, 1e-2], "grid_resolution": [128, 256, 512, 1024]}
-    meshes_dir = Path(args.shared) / "scenes" / "meshes"
+    meshes_dir = Path(args.meshes)
     meshes = [meshes_dir / f"{m}.obj" for m in ("plane_low", "plane", "plane1k", "plane7k")]
     size = tuple(int(v) for v in args.size.split("x")) if args.size else None
     scene = write_scene(args.scene, work, "base", size=size, mesh=args.mesh)

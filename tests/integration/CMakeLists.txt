@@ -1,9 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # Command-line integration tests (bash): run the built tools on generated scenes that use
-# the shared test meshes, and on broken inputs.
+# the vendored test meshes (tests/data/meshes), and on broken inputs.
 add_test(NAME bounds_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bounds_cli_test.sh
-          $<TARGET_FILE:caustics-bounds> ${CAUSTICS_SHARED_DIR}/scenes/meshes
+          $<TARGET_FILE:caustics-bounds> ${CAUSTICS_TEST_MESHES_DIR}
           ${PROJECT_SOURCE_DIR})
 set_tests_properties(bounds_cli PROPERTIES LABELS integration TIMEOUT 900)
 
@@ -21,7 +21,7 @@ add_executable(server_integration_test
 target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_warnings
   GTest::gtest_main)
 target_compile_definitions(server_integration_test PRIVATE
-  CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes"
+  CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}"
   CAUSTICS_SERVER_BINARY="$<TARGET_FILE:caustics-server>")
 add_dependencies(server_integration_test caustics-server)
 gtest_discover_tests(server_integration_test DISCOVERY_TIMEOUT 60
@@ -51,7 +51,7 @@ add_executable(worker_integration_test
 target_link_libraries(worker_integration_test PRIVATE caustics_net_embedded caustics_warnings
   GTest::gtest_main)
 target_compile_definitions(worker_integration_test PRIVATE
-  CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes")
+  CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}")
 gtest_discover_tests(worker_integration_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration TIMEOUT 300)
 
@@ -61,7 +61,7 @@ gtest_discover_tests(worker_integration_test DISCOVERY_TIMEOUT 60
 add_test(NAME worker_render
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/worker_render_test.sh
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-server>
-          $<TARGET_FILE:caustics-cache> ${CAUSTICS_SHARED_DIR}/scenes/meshes)
+          $<TARGET_FILE:caustics-cache> ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(worker_render PROPERTIES LABELS integration TIMEOUT 300)
 
 # caustics-cache --server against a caustics-server process on an ephemeral loopback port
@@ -77,7 +77,7 @@ set_tests_properties(cache_server_cli PROPERTIES LABELS integration TIMEOUT 600)
 add_test(NAME render_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_cli_test.sh
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-imgdiff>
-          ${CAUSTICS_SHARED_DIR}/scenes/meshes)
+          ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(render_cli PROPERTIES LABELS integration TIMEOUT 300)
 
 # caustics-merge: tile parts sum to the whole render; incomplete, repeated or mixed parts
@@ -85,5 +85,5 @@ set_tests_properties(render_cli PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME merge_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/merge_cli_test.sh
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-merge>
-          $<TARGET_FILE:caustics-imgdiff> ${CAUSTICS_SHARED_DIR}/scenes/meshes)
+          $<TARGET_FILE:caustics-imgdiff> ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(merge_cli PROPERTIES LABELS integration TIMEOUT 300)

@@ -4,7 +4,7 @@
 #
 # usage: bounds_cli_test.sh CAUSTICS_BOUNDS MESH_DIR PROJECT_SOURCE_DIR
 #
-# 1. For every shared test mesh, writes a small scene (coarse bounding parameters) with a
+# 1. For every vendored test mesh (tests/data/meshes), writes a small scene (coarse bounding parameters) with a
 #    point light and a receiver quad that a caustic lands on, runs caustics-bounds and
 #    checks the CSV (header, row shape, chain, ids, cell indices, bounds).
 # 2. Checks --analyze, --stats and --debug-key output.
@@ -112,7 +112,7 @@ check_csv() {
     ENTRIES=$rows
 }
 
-# ---- 1. every shared mesh -----------------------------------------------------------
+# ---- 1. every test mesh -----------------------------------------------------------------
 # name | mesh file | material | light | receiver quad | effects | expected chain
 # Closed dielectrics would also call for TT under "auto"; the list is pinned to ["T"]
 # here to keep the run short and every row one-bounce (auto is checked with --analyze).

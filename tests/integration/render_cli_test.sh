@@ -4,7 +4,7 @@
 #
 # usage: render_cli_test.sh CAUSTICS_RENDER CAUSTICS_IMGDIFF MESH_DIR
 #
-# Renders a tiny scene (the shared plane_low.obj in gold over a floor, 32 x 24 pixels, a
+# Renders a tiny scene (plane_low.obj from tests/data/meshes in gold over a floor, 32 x 24 pixels, a
 # 16 x 16 grid) in every mode and reads the EXR files back with caustics-imgdiff:
 # provenance attributes, determinism across runs and thread counts, tiles that add up to
 # the whole image, irradiance maps (one and two receivers), the PNG preview, the time

@@ -18,6 +18,7 @@
 #include "common/bounds/table_key.h"
 #include "common/scene/mesh_hash.h"
 #include "server/service/convert.h"
+#include "tests/support/test_scene.h"
 
 namespace caustics::testing {
 
@@ -50,11 +51,7 @@ std::string mirror_scene_json(const std::string& mesh, int res, double min_box) 
 }
 
 scene::Scene load_scene_json(const std::string& json) {
-    auto s = scene::parse_scene(json, CAUSTICS_SHARED_MESHES, "test_scene.json");
-    EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
-    if (!s)
-        throw std::runtime_error("scene did not parse");
-    return std::move(*s);
+    return caustics::testing::parse_test_scene(json, "test_scene.json");
 }
 
 jobs::SliceSpec slice_of(const scene::Scene& scene, scene::Chain chain) {

@@ -39,10 +39,10 @@ class TempDir {
     std::filesystem::path m_path;
 };
 
-// Returns a scene with one conductor mesh from the shared meshes (CAUSTICS_SHARED_MESHES)
+// Returns a scene with one conductor mesh from the test meshes (CAUSTICS_TEST_MESHES, tests/data/meshes)
 // over a 12 x 12 wall receiver at z = 3, light at (0.3, -0.5, 1.5), chain R only.
 std::string mirror_scene_json(const std::string& mesh, int res, double min_box);
-// Returns the parsed scene (meshes resolve against CAUSTICS_SHARED_MESHES); asserts.
+// Returns the parsed scene (meshes resolve against CAUSTICS_TEST_MESHES); asserts.
 scene::Scene load_scene_json(const std::string& json);
 
 // Returns the slice of the (chain, light 0, receiver 0) table of `scene` with its own

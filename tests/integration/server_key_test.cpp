@@ -79,7 +79,7 @@ table::TableKey server_key(const scene::Scene& sc, const bounds::TableSpec& spec
 
 TEST(ServerKey, RebuiltSceneGivesTheWorkersKeyForEverySharedMesh) {
     std::vector<std::string> meshes;
-    for (const auto& e : std::filesystem::directory_iterator(CAUSTICS_SHARED_MESHES))
+    for (const auto& e : std::filesystem::directory_iterator(CAUSTICS_TEST_MESHES))
         if (e.path().extension() == ".obj")
             meshes.push_back(e.path().filename().string());
     std::sort(meshes.begin(), meshes.end());

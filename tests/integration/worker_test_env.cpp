@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tests/integration/worker_test_env.h"
+#include "tests/support/test_scene.h"
 
 #include <gtest/gtest.h>
 
@@ -72,12 +73,7 @@ TempDir::~TempDir() {
 }
 
 scene::Scene load_scene_text(const std::string& text) {
-    auto parsed = scene::parse_scene(text, CAUSTICS_SHARED_MESHES, "worker_test.json");
-    if (!parsed) {
-        ADD_FAILURE() << parsed.error().message;
-        return scene::Scene{};
-    }
-    return std::move(*parsed);
+    return caustics::testing::parse_test_scene(text, "worker_test.json");
 }
 
 std::string mirror_scene(int res, int mirrors, int lights) {

@@ -11,7 +11,7 @@ function(caustics_add_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE caustics_common caustics_warnings GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
-    CAUSTICS_SHARED_MESHES="${CAUSTICS_SHARED_DIR}/scenes/meshes"
+    CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}"
     CAUSTICS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
   add_dependencies(caustics_unit_tests ${name})

@@ -14,6 +14,7 @@
 #include "common/bounds/table_key.h"
 #include "common/scene/mesh_hash.h"
 #include "common/scene/scene.h"
+#include "tests/support/test_scene.h"
 
 namespace caustics::net {
 namespace {
@@ -52,9 +53,7 @@ void replace(std::string& text, std::string_view from, std::string_view to) {
 }
 
 scene::Scene load(const char* text) {
-    auto s = scene::parse_scene(text, CAUSTICS_SHARED_MESHES, "net_test.json");
-    EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
-    return std::move(*s);
+    return caustics::testing::parse_test_scene(text, "net_test.json");
 }
 
 TEST(SceneRequests, KeysAndObjectsMatchTheBounder) {

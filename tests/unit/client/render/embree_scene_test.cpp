@@ -20,6 +20,7 @@
 #include <glm/geometric.hpp>
 
 #include "common/scene/scene.h"
+#include "tests/support/test_scene.h"
 
 namespace caustics::render {
 namespace {
@@ -58,9 +59,7 @@ constexpr const char *k_mixed_scene = R"({
 })";
 
 scene::Scene load(const char *json, const char *name) {
-    auto s = scene::parse_scene(json, CAUSTICS_SHARED_MESHES, name);
-    EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
-    return s ? std::move(*s) : scene::Scene{};
+    return caustics::testing::parse_test_scene(json, name);
 }
 
 struct BruteHit {

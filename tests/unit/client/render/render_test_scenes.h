@@ -16,16 +16,15 @@
 #include "client/render/bsdf.h"
 #include "common/geometry/receiver.h"
 #include "common/scene/scene.h"
+#include "tests/support/test_scene.h"
 
 namespace caustics::render::testing_scenes {
 
 // Returns the scene parsed from `json` with meshes relative to `base_dir` (fails the
 // test on a parse error).
 inline scene::Scene load_scene_text(const std::string& json,
-                                    const std::string& base_dir = CAUSTICS_SHARED_MESHES) {
-    auto s = scene::parse_scene(json, base_dir, "test.json");
-    EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
-    return s ? std::move(*s) : scene::Scene{};
+                                    const std::string& base_dir = CAUSTICS_TEST_MESHES) {
+    return caustics::testing::parse_test_scene(json, "test.json", base_dir);
 }
 
 // Floor y = 0 (2 x 2, normal +y), a large gold mirror y = 0.6 facing down, the light

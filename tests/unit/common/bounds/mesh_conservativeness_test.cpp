@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Conservativeness of bound_triangle on every shared mesh: seeded random admissible paths
+// Conservativeness of bound_triangle on every test mesh (tests/data/meshes): seeded random admissible paths
 // (brute-force oracle, tests/support) must find an entry of their triangle at their cell
 // with bound >= E (up to the oracle's finite-difference error estimate). Zero violations.
 #include <gtest/gtest.h>
@@ -29,7 +29,7 @@ namespace {
 
 namespace ct = caustics::testing;
 
-const std::filesystem::path k_meshes = CAUSTICS_SHARED_MESHES;
+const std::filesystem::path k_meshes = CAUSTICS_TEST_MESHES;
 
 SpecularTriangle to_bounder(const ct::SpecularTriangle& t) {
     return SpecularTriangle{t.p[0], t.p[1] - t.p[0], t.p[2] - t.p[0],

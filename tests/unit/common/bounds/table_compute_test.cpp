@@ -11,6 +11,7 @@
 #include "common/scene/scene.h"
 #include "tests/support/forward_oracle.h"
 #include "tests/support/path_sampler.h"
+#include "tests/support/test_scene.h"
 
 namespace caustics::bounds {
 namespace {
@@ -40,9 +41,7 @@ constexpr const char* k_scene = R"({
 })";
 
 scene::Scene load() {
-    auto s = scene::parse_scene(k_scene, CAUSTICS_SHARED_MESHES, "bounds_test.json");
-    EXPECT_TRUE(s.has_value()) << (s ? "" : s.error().message);
-    return std::move(*s);
+    return caustics::testing::parse_test_scene(k_scene, "bounds_test.json");
 }
 
 TEST(TableCompute, WholeSceneTablesCoverSampledPaths) {
@@ -165,7 +164,7 @@ constexpr const char* k_two_by_two = R"({
 })";
 
 TEST(TableCompute, EveryLightAndReceiverGetsItsOwnTable) {
-    auto sc = scene::parse_scene(k_two_by_two, CAUSTICS_SHARED_MESHES, "two_by_two.json");
+    auto sc = scene::parse_scene(k_two_by_two, CAUSTICS_TEST_MESHES, "two_by_two.json");
     ASSERT_TRUE(sc.has_value()) << sc.error().message;
     ComputeOptions opt;
     opt.progress = false;

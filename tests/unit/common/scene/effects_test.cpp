@@ -10,7 +10,7 @@
 namespace caustics::scene {
 namespace {
 
-using testing::k_shared_meshes;
+using testing::k_test_meshes;
 
 constexpr const char *k_receiver =
     R"({"quad": {"origin": [-3, -2, -3], "edge_u": [0, 0, 6], "edge_v": [6, 0, 0]},
@@ -34,7 +34,7 @@ Result<Scene> scene_of(const std::string &objects) {
                           "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
             "objects": [)" +
             objects + "]}",
-        k_shared_meshes, "effects.json");
+        k_test_meshes, "effects.json");
 }
 
 std::vector<Chain> chains_of(const std::string &objects) {
@@ -168,13 +168,13 @@ TEST(Effects, MirrorAndGlassThatSeeEachOther) {
 
 TEST(Effects, IsClosed) {
     for (const char *file : {"ball80.obj", "ball320.obj", "stdsphere.obj"}) {
-        auto mesh = load_obj(k_shared_meshes / file);
+        auto mesh = load_obj(k_test_meshes / file);
         ASSERT_TRUE(mesh) << mesh.error().message;
         EXPECT_TRUE(is_closed(*mesh)) << file;
     }
     // slab.obj is two wavy sheets with open sides (138 boundary edges), not closed.
     for (const char *file : {"plane.obj", "pool4k.obj", "slab.obj", "bunny200.obj"}) {
-        auto mesh = load_obj(k_shared_meshes / file);
+        auto mesh = load_obj(k_test_meshes / file);
         ASSERT_TRUE(mesh) << mesh.error().message;
         EXPECT_FALSE(is_closed(*mesh)) << file;
     }
@@ -186,12 +186,12 @@ TEST(Effects, IsClosed) {
 }
 
 TEST(Effects, ConnectedComponents) {
-    auto slab = load_obj(k_shared_meshes / "slab.obj");
+    auto slab = load_obj(k_test_meshes / "slab.obj");
     ASSERT_TRUE(slab) << slab.error().message;
     const auto parts = connected_components(*slab);
     ASSERT_EQ(parts.size(), 2u);  // front and back sheet
     EXPECT_EQ(parts[0].triangle_count() + parts[1].triangle_count(), 914u);
-    auto pool = load_obj(k_shared_meshes / "pool4k.obj");
+    auto pool = load_obj(k_test_meshes / "pool4k.obj");
     ASSERT_TRUE(pool) << pool.error().message;
     EXPECT_EQ(connected_components(*pool).size(), 1u);
     // The slab's reason names its separate surfaces.

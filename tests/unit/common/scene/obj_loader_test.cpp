@@ -11,7 +11,7 @@
 namespace caustics::scene {
 namespace {
 
-using testing::k_shared_meshes;
+using testing::k_test_meshes;
 
 std::string error_of(std::string_view text, std::string_view name = "bad.obj") {
     auto mesh = parse_obj(text, name);
@@ -177,7 +177,7 @@ class SharedMeshes : public ::testing::TestWithParam<SharedMeshCase> {};
 
 TEST_P(SharedMeshes, LoadWithExpectedTriangleCount) {
     const SharedMeshCase c = GetParam();
-    auto mesh = load_obj(k_shared_meshes / c.file);
+    auto mesh = load_obj(k_test_meshes / c.file);
     ASSERT_TRUE(mesh) << mesh.error().message;
     EXPECT_EQ(mesh->triangle_count(), c.triangles) << c.file;
     EXPECT_EQ(mesh->stats.faces_without_normals, 0u) << c.file;  // all have vn

@@ -12,7 +12,7 @@
 namespace caustics::scene {
 namespace {
 
-using testing::k_shared_meshes;
+using testing::k_test_meshes;
 using testing::k_square_obj;
 using testing::TempDir;
 
@@ -62,7 +62,7 @@ protected:
     EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 TEST_F(SceneJson, PlaneSceneLoadsWithDefaults) {
-    const std::string mesh = (k_shared_meshes / "plane1k.obj").string();
+    const std::string mesh = (k_test_meshes / "plane1k.obj").string();
     auto scene = parse(
         scene_text(R"({"mesh": ")" + mesh + R"(", "material": "gold"}, )" + k_floor));
     ASSERT_TRUE(scene) << scene.error().message;

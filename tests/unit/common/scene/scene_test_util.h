@@ -46,7 +46,7 @@ private:
     std::filesystem::path m_path;
 };
 
-inline const std::filesystem::path k_shared_meshes = CAUSTICS_SHARED_MESHES;
+inline const std::filesystem::path k_test_meshes = CAUSTICS_TEST_MESHES;
 
 // A unit square in z = 0 as two triangles with +z normals.
 inline constexpr std::string_view k_square_obj =

@@ -143,7 +143,7 @@ TEST(SpecularSolveCases, WorkCapAndDegenerateTriangle) {
 // plane1k against receiver points that do receive caustic light. Reported, not asserted.
 TEST(SpecularSolveCases, Plane1kThroughput) {
     const std::filesystem::path file =
-        std::filesystem::path(CAUSTICS_SHARED_MESHES) / "plane1k.obj";
+        std::filesystem::path(CAUSTICS_TEST_MESHES) / "plane1k.obj";
     auto mesh = scene::load_obj(file);
     if (!mesh)
         GTEST_SKIP() << "plane1k.obj not available";
