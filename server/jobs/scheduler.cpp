@@ -13,7 +13,7 @@
 #include "common/table/table_io.h"
 #include "common/util/log.h"
 #include "server/jobs/scheduler_job.h"
-#include "server/jobs/slice_scene.h"
+#include "server/jobs/plan_meshes.h"
 
 namespace caustics::jobs {
 namespace {

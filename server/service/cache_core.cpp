@@ -8,7 +8,7 @@
 #include "common/bounds/table_key.h"
 #include "common/util/log.h"
 #include "server/jobs/mesh_codec.h"
-#include "server/jobs/slice_scene.h"
+#include "server/jobs/plan_meshes.h"
 
 namespace caustics::service {
 namespace {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "common/util/result.h"
-#include "server/jobs/scene_slice.h"
+#include "server/jobs/plan_json.h"
 #include "server/jobs/scheduler.h"
 #include "server/service/table_summary.h"
 #include "server/store/store.h"

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "common/util/log.h"
-#include "server/jobs/slice_scene.h"
+#include "server/jobs/plan_meshes.h"
 #include "server/service/cache_core.h"
 
 namespace caustics::service {

@@ -12,7 +12,7 @@
 #include "common/scene/mesh_hash.h"
 #include "common/table/table.h"
 #include "common/util/result.h"
-#include "server/jobs/scene_slice.h"
+#include "server/jobs/plan_json.h"
 #include "server/jobs/scheduler.h"
 #include "server/store/store.h"
 

@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "server/jobs/slice_scene.h"
+#include "server/jobs/plan_meshes.h"
 #include "server/service/cache_service.h"
 #include "server/service/convert.h"
 #include "server/service/status.h"

@@ -18,7 +18,7 @@
 #include "caustics/v1/cache_service.grpc.pb.h"
 #include "common/scene/scene.h"
 #include "common/table/table.h"
-#include "server/jobs/scene_slice.h"
+#include "server/jobs/plan_json.h"
 #include "server/service/cache_core.h"
 #include "server/service/service_host.h"
 #include "server/store/sqlite_store.h"

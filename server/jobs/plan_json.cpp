@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "server/jobs/scene_slice.h"
+#include "server/jobs/plan_json.h"
 
 #include <cmath>
 #include <string>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "server/jobs/slice_scene.h"
+#include "server/jobs/plan_meshes.h"
 
 #include "common/bounds/table_key.h"
 #include "server/jobs/mesh_codec.h"

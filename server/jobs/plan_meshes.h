@@ -8,7 +8,7 @@
 #include "common/scene/scene.h"
 #include "common/table/table.h"
 #include "common/util/result.h"
-#include "server/jobs/scene_slice.h"
+#include "server/jobs/plan_json.h"
 #include "server/store/store.h"
 
 namespace caustics::jobs {
