@@ -29,3 +29,6 @@ add_library(caustics_proto STATIC ${caustics_proto_outputs})
 target_include_directories(caustics_proto SYSTEM PUBLIC ${caustics_proto_gen_dir})
 target_link_libraries(caustics_proto PUBLIC protobuf::libprotobuf gRPC::grpc++
   caustics_settings)
+
+# The caustics.v1 <-> domain codec shared by the worker and the server.
+add_subdirectory(codec)

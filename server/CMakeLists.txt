@@ -9,7 +9,7 @@ find_package(fmt CONFIG REQUIRED)
 add_library(caustics_server_lib STATIC)
 target_include_directories(caustics_server_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(caustics_server_lib
-  PUBLIC caustics_common caustics_store caustics_proto gRPC::grpc++
+  PUBLIC caustics_common caustics_store caustics_proto caustics_proto_codec gRPC::grpc++
   PRIVATE caustics_warnings gRPC::grpc++_reflection fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_definitions(caustics_server_lib PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")
 add_subdirectory(jobs)

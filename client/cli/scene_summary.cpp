@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string_view>
 
+#include "common/bounds/bound_params.h"
 #include "common/scene/mesh_hash.h"
 
 namespace caustics::cli {
@@ -61,8 +62,14 @@ std::string summarize_scene(const scene::Scene& s) {
         append(out, "  receiver %zu: object %zu, area %g m^2, normal (%g, %g, %g)\n", r,
                s.receivers[r].object, quad.area(), n.x, n.y, n.z);
     }
-    append(out, "bounding parameters: alpha %g, sigma %g, min_box %g, tolerance %g\n",
-           s.caustics.alpha, s.caustics.sigma, s.caustics.min_box, s.caustics.tolerance);
+    out += "bounding parameters:";
+    const char* separator = " ";
+    const bounds::BoundParams params = bounds::bound_params_of(s);
+    bounds::for_each_bound_param(params, [&](const bounds::BoundParamInfo& info, const auto& value) {
+        append(out, "%s%s %.10g", separator, info.name, static_cast<double>(value));
+        separator = ", ";
+    });
+    out += "\n";
     out += scene::describe(s.effects);
     if (!s.warnings.empty()) {
         append(out, "warnings: %zu\n", s.warnings.size());

@@ -6,12 +6,13 @@
 add_library(caustics_net STATIC
   table_spec.cpp
   proto_convert.cpp
+  band_assembly.cpp
   cache_client.cpp
   cache_stream.cpp
   table_fetch.cpp)
 target_link_libraries(caustics_net
   PUBLIC caustics_common
-  PRIVATE caustics_proto gRPC::grpc++ caustics_warnings)
+  PRIVATE caustics_proto caustics_proto_codec gRPC::grpc++ caustics_warnings)
 
 add_library(caustics_net_embedded STATIC embedded.cpp)
 target_link_libraries(caustics_net_embedded
@@ -23,4 +24,4 @@ target_link_libraries(caustics_net_embedded
 add_library(caustics_net_admin STATIC admin_client.cpp)
 target_link_libraries(caustics_net_admin
   PUBLIC caustics_net
-  PRIVATE caustics_proto gRPC::grpc++ caustics_warnings)
+  PRIVATE caustics_proto caustics_proto_codec gRPC::grpc++ caustics_warnings)

@@ -6,7 +6,6 @@
 #include "caustics/v1/cache_service.grpc.pb.h"
 #include "client/net/client_impl.h"
 #include "client/net/proto_convert.h"
-#include "common/table/table_io.h"
 
 namespace caustics::net {
 namespace {
@@ -19,7 +18,7 @@ tl::unexpected<Error> malformed(const CacheClient::Impl& impl, const char* what,
 // Returns the record of `info`, or the reason it is malformed.
 Result<RemoteTableRecord> record_of(const v1::TableInfo& info) {
     RemoteTableRecord r;
-    const auto key = key_from_bytes(info.table_key());
+    const auto key = codec::key_from_bytes(info.table_key(), "table_key");
     if (!key)
         return fail(ErrorCode::io_error, "a table key is not 16 bytes");
     r.key = *key;
@@ -39,7 +38,7 @@ Result<RemoteTableRecord> record_of(const v1::TableInfo& info) {
     r.serialized_bytes = info.serialized_bytes();
     r.checksum = info.checksum();
     for (const std::string& bytes : info.mesh_hashes()) {
-        const auto hash = hash_from_bytes(bytes);
+        const auto hash = codec::mesh_hash_from_bytes(bytes, "mesh_hash");
         if (!hash)
             return fail(ErrorCode::io_error, "a mesh hash is not 16 bytes");
         r.mesh_hashes.push_back(*hash);
@@ -58,7 +57,7 @@ Result<std::vector<table::TableKey>> keys_of(
     const google::protobuf::RepeatedPtrField<std::string>& list) {
     std::vector<table::TableKey> keys;
     for (const std::string& bytes : list) {
-        const auto key = key_from_bytes(bytes);
+        const auto key = codec::key_from_bytes(bytes, "table_key");
         if (!key)
             return fail(ErrorCode::io_error, "a table key is not 16 bytes");
         keys.push_back(*key);
@@ -71,7 +70,7 @@ Result<std::vector<RemoteMeshRecord>> meshes_of(
     const google::protobuf::RepeatedPtrField<v1::MeshInfo>& list) {
     std::vector<RemoteMeshRecord> out;
     for (const v1::MeshInfo& m : list) {
-        const auto hash = hash_from_bytes(m.mesh_hash());
+        const auto hash = codec::mesh_hash_from_bytes(m.mesh_hash(), "mesh_hash");
         if (!hash)
             return fail(ErrorCode::io_error, "a mesh hash is not 16 bytes");
         CAUSTICS_TRY_ASSIGN(auto tables, keys_of(m.table_keys()));
@@ -126,7 +125,7 @@ Result<std::vector<RemoteTableRecord>> AdminClient::list_tables(
     std::optional<scene::MeshHash> mesh) {
     v1::ListTablesRequest request;
     if (mesh)
-        request.set_mesh_hash(hash_bytes(*mesh));
+        request.set_mesh_hash(codec::mesh_hash_bytes(*mesh));
     v1::ListTablesResponse reply;
     CAUSTICS_TRY(m_impl->unary("ListTables", &CacheStub::ListTables, request, &reply));
     std::vector<RemoteTableRecord> out;
@@ -152,7 +151,7 @@ Result<std::vector<RemoteMeshRecord>> AdminClient::list_meshes() {
 
 Result<RemoteTableRecord> AdminClient::table_record(const table::TableKey& key) {
     v1::GetTableInfoRequest request;
-    request.set_table_key(key_bytes(key));
+    request.set_table_key(codec::key_bytes(key));
     v1::TableInfo reply;
     CAUSTICS_TRY(
         m_impl->unary("GetTableInfo", &CacheStub::GetTableInfo, request, &reply));
@@ -166,7 +165,7 @@ Result<RemoteTableRecord> AdminClient::table_record(const table::TableKey& key) 
 
 Result<std::optional<RemoteInspection>> AdminClient::inspect_table(const table::TableKey& key) {
     v1::InspectTableRequest request;
-    request.set_table_key(key_bytes(key));
+    request.set_table_key(codec::key_bytes(key));
     v1::InspectTableResponse reply;
     auto called = m_impl->unary("InspectTable", &CacheStub::InspectTable, request, &reply);
     if (!called && called.error().code == ErrorCode::not_found)
@@ -211,13 +210,13 @@ Result<std::vector<RemoteVerifyResult>> AdminClient::verify(std::optional<table:
                                                             bool evict_corrupt) {
     v1::VerifyTableRequest request;
     if (key)
-        request.set_table_key(key_bytes(*key));
+        request.set_table_key(codec::key_bytes(*key));
     request.set_evict_corrupt(evict_corrupt);
     v1::VerifyTableResponse reply;
     CAUSTICS_TRY(m_impl->unary("VerifyTable", &CacheStub::VerifyTable, request, &reply));
     std::vector<RemoteVerifyResult> out;
     for (const v1::VerifyResult& r : reply.results()) {
-        const auto k = key_from_bytes(r.table_key());
+        const auto k = codec::key_from_bytes(r.table_key(), "table_key");
         if (!k)
             return malformed(*m_impl, "VerifyTable", "a table key is not 16 bytes");
         out.push_back(RemoteVerifyResult{*k, r.ok(), r.problem(), r.evicted()});
@@ -231,7 +230,7 @@ Result<RemoteEvictResult> AdminClient::evict_keys(std::span<const table::TableKe
         return fail(ErrorCode::invalid_argument, m_impl->prefix("EvictTables") + "no keys");
     v1::EvictTablesRequest request;
     for (const table::TableKey& k : keys)
-        request.add_table_keys(key_bytes(k));
+        request.add_table_keys(codec::key_bytes(k));
     request.set_dry_run(dry_run);
     return evict_tables(*m_impl, request);
 }
@@ -248,52 +247,7 @@ Result<RemoteEvictResult> AdminClient::evict_older_than(std::int64_t age_seconds
 }
 
 Result<table::Table> AdminClient::inspect_fetch(const table::TableKey& key) {
-    v1::StreamTableRequest request;
-    request.set_table_key(key_bytes(key));
-    request.set_inspect(true);
-    std::vector<std::uint8_t> bytes;
-    std::string problem;  // set when the bands do not fit together
-    CAUSTICS_TRY(m_impl->with_retries(
-        "StreamTable", m_impl->m_options.stream_timeout,
-        [&](grpc::ClientContext& ctx, bool&) {
-            bytes.clear();
-            std::uint64_t total = 0;
-            std::uint32_t bands = 0;  // announced by the first band
-            std::uint32_t next = 0;
-            auto reader = m_impl->m_stub->StreamTable(&ctx, request);
-            v1::TableBand band;
-            while (problem.empty() && reader->Read(&band)) {
-                if (next == 0) {
-                    bands = band.band_count();
-                    total = band.total_bytes();
-                    if (total > m_impl->m_options.max_table_bytes)
-                        problem = "the server announced " + std::to_string(total) + " bytes";
-                }
-                if (band.band_index() != next || band.band_count() != bands ||
-                    band.total_bytes() != total || band.offset() != bytes.size() ||
-                    band.data().size() > total - bytes.size())
-                    problem = "band " + std::to_string(band.band_index()) + " does not follow";
-                if (!problem.empty()) {
-                    ctx.TryCancel();
-                    break;
-                }
-                bytes.insert(bytes.end(), band.data().begin(), band.data().end());
-                ++next;
-            }
-            const grpc::Status status = reader->Finish();
-            if (status.ok() && problem.empty() && (bands == 0 || next < bands))
-                return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the stream ended early");
-            return problem.empty() ? status : grpc::Status::OK;
-        }));
-    if (!problem.empty())
-        return malformed(*m_impl, "StreamTable", problem);
-    auto table = table::deserialize(bytes);
-    if (!table)
-        return malformed(*m_impl, "StreamTable", "the table does not decode: " +
-                                                     table.error().message);
-    if (table->header().key != key)
-        return malformed(*m_impl, "StreamTable", "the table has another key");
-    return std::move(*table);
+    return stream_table(*m_impl, key, true, {});
 }
 
 }  // namespace caustics::net

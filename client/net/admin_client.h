@@ -160,9 +160,10 @@ class AdminClient {
 
     // Returns the complete table `key` decoded (table_io checks the checksum), read
     // with StreamTable's inspect flag: the server counts nothing (bytes_served,
-    // tables_served) and leaves its last_access. A dropped stream restarts from band 0.
-    // Fails not_found when the server has no complete table, io_error when the bands
-    // are inconsistent or do not decode.
+    // tables_served) and leaves its last_access. The bands are reassembled as
+    // CacheClient::fetch_table does (stream_table: each band's key checked, a dropped
+    // stream resumed at the first missing band). Fails not_found when the server has no
+    // complete table, io_error when the bands are inconsistent or do not decode.
     Result<table::Table> inspect_fetch(const table::TableKey& key);
 
     // True once a call failed on a timeout or connection failure after its retries.

@@ -10,6 +10,7 @@
 #include "caustics/v1/cache_service.grpc.pb.h"
 #include "client/net/client_impl.h"
 #include "client/net/proto_convert.h"
+#include "common/table/key_text.h"
 
 namespace caustics::net {
 
@@ -46,7 +47,7 @@ const std::string& CacheClient::target() const { return m_impl->m_target; }
 
 Result<RemoteTableInfo> CacheClient::table_info(const table::TableKey& key) {
     v1::GetTableInfoRequest request;
-    request.set_table_key(key_bytes(key));
+    request.set_table_key(codec::key_bytes(key));
     v1::TableInfo reply;
     CAUSTICS_TRY(
         m_impl->unary("GetTableInfo", &CacheStub::GetTableInfo, request, &reply));
@@ -65,12 +66,12 @@ Result<std::vector<scene::MeshHash>> CacheClient::missing_meshes(
     std::span<const scene::MeshHash> hashes) {
     v1::HasMeshesRequest request;
     for (const scene::MeshHash& h : hashes)
-        request.add_mesh_hashes(hash_bytes(h));
+        request.add_mesh_hashes(codec::mesh_hash_bytes(h));
     v1::HasMeshesResponse reply;
     CAUSTICS_TRY(m_impl->unary("HasMeshes", &CacheStub::HasMeshes, request, &reply));
     std::vector<scene::MeshHash> missing;
     for (const std::string& bytes : reply.missing()) {
-        auto hash = hash_from_bytes(bytes);
+        auto hash = codec::mesh_hash_from_bytes(bytes, "mesh_hash");
         if (!hash)
             return fail(ErrorCode::io_error, m_impl->prefix("HasMeshes") +
                                                  "a missing hash is not 16 bytes");
@@ -94,7 +95,7 @@ Result<bool> CacheClient::upload_mesh(const scene::MeshHash& hash,
             do {
                 v1::UploadMeshRequest message;
                 if (offset == 0) {
-                    message.set_mesh_hash(hash_bytes(hash));
+                    message.set_mesh_hash(codec::mesh_hash_bytes(hash));
                     message.set_total_bytes(bytes.size());
                     message.set_triangle_count(mesh.triangle_count());
                 }
@@ -117,20 +118,20 @@ Result<bool> CacheClient::upload_mesh(const scene::MeshHash& hash,
     return reply.already_present();
 }
 
-Result<PrecomputeTicket> CacheClient::request_precompute(const TableRequest& table) {
+Result<PrecomputeTicket> CacheClient::request_precompute(const bounds::TablePlan& table) {
     v1::RequestPrecomputeRequest request;
-    to_proto(table, request.mutable_spec());
-    request.set_expected_table_key(key_bytes(table.key));
+    codec::plan_to_proto(table, request.mutable_spec());
+    request.set_expected_table_key(codec::key_bytes(table.key));
     v1::RequestPrecomputeResponse reply;
     CAUSTICS_TRY(
         m_impl->unary("RequestPrecompute", &CacheStub::RequestPrecompute, request, &reply));
     PrecomputeTicket ticket;
-    const auto key = key_from_bytes(reply.table_key());
+    const auto key = codec::key_from_bytes(reply.table_key(), "table_key");
     if (!key || *key != table.key)
         return fail(ErrorCode::io_error,
                     m_impl->prefix("RequestPrecompute") + "the server's key " +
-                        (key ? key_hex(*key) : std::string("(malformed)")) +
-                        " differs from the local key " + key_hex(table.key));
+                        (key ? table::key_to_hex(*key) : std::string("(malformed)")) +
+                        " differs from the local key " + table::key_to_hex(table.key));
     ticket.key = *key;
     ticket.complete = reply.state() == v1::TABLE_STATE_COMPLETE;
     ticket.job_id = reply.job_id();

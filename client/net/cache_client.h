@@ -131,7 +131,7 @@ class CacheClient {
 
     // Asks for the table of `request`, sending request.key as the expected key; fails
     // invalid_argument (with the server's key description) when the keys differ.
-    Result<PrecomputeTicket> request_precompute(const TableRequest& request);
+    Result<PrecomputeTicket> request_precompute(const bounds::TablePlan& request);
 
     // Follows the job of `key` until it ends, calling on_update for every message (may
     // be empty); re-watches by key after a dropped stream. Returns the last update.

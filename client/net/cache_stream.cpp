@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: Apache-2.0
 // The streaming calls of CacheClient: WatchJob (re-watch by key) and StreamTable (resume
-// at the first missing band).
+// at the first missing band; stream_table, shared with AdminClient::inspect_fetch).
 #include <algorithm>
 #include <vector>
 
+#include "client/net/band_assembly.h"
 #include "client/net/cache_client.h"
 #include "client/net/client_impl.h"
+#include "common/table/key_text.h"
 #include "common/table/table_io.h"
 
 namespace caustics::net {
@@ -37,7 +39,7 @@ grpc::Status data_loss(grpc::ClientContext& ctx, std::string message) {
 Result<JobUpdate> CacheClient::watch_job(
     const table::TableKey& key, const std::function<void(const JobUpdate&)>& on_update) {
     v1::WatchJobRequest request;
-    request.set_table_key(key_bytes(key));
+    request.set_table_key(codec::key_bytes(key));
     JobUpdate last;
     bool finished = false;
     CAUSTICS_TRY(m_impl->with_retries(
@@ -67,85 +69,66 @@ Result<JobUpdate> CacheClient::watch_job(
     return last;
 }
 
-Result<table::Table> CacheClient::fetch_table(
-    const table::TableKey& key,
-    const std::function<void(std::uint32_t, std::uint32_t)>& on_band) {
-    std::vector<std::uint8_t> bytes;
-    std::uint32_t next_band = 0;
-    std::uint32_t band_count = 0;  // 0 until the first band arrives
-    std::uint64_t total_bytes = 0;
-    const std::string key_text = key_bytes(key);
-    CAUSTICS_TRY(m_impl->with_retries(
-        "StreamTable", m_impl->m_options.stream_timeout,
+Result<table::Table> stream_table(CacheClient::Impl& impl, const table::TableKey& key,
+                                  bool inspect,
+                                  const std::function<void(std::uint32_t, std::uint32_t)>& on_band) {
+    BandAssembly assembly(key, impl.m_options.max_table_bytes);
+    CAUSTICS_TRY(impl.with_retries(
+        "StreamTable", impl.m_options.stream_timeout,
         [&](grpc::ClientContext& ctx, bool& progressed) {
             v1::StreamTableRequest request;
-            request.set_table_key(key_text);
-            request.set_first_band(next_band);
-            if (next_band > 0) {
-                std::lock_guard lock(m_impl->m_mutex);
-                ++m_impl->m_stats.stream_resumes;
-                m_impl->m_stats.last_resume_band = next_band;
+            request.set_table_key(codec::key_bytes(key));
+            request.set_first_band(assembly.next_band());
+            request.set_inspect(inspect);
+            if (assembly.next_band() > 0) {
+                std::lock_guard lock(impl.m_mutex);
+                ++impl.m_stats.stream_resumes;
+                impl.m_stats.last_resume_band = assembly.next_band();
             }
-            auto reader = m_impl->m_stub->StreamTable(&ctx, request);
+            auto reader = impl.m_stub->StreamTable(&ctx, request);
             v1::TableBand band;
             while (reader->Read(&band)) {
-                if (band.table_key() != key_text)
-                    return data_loss(ctx, "a band of another table arrived");
-                if (band_count == 0) {
-                    band_count = band.band_count();
-                    total_bytes = band.total_bytes();
-                    if (band_count == 0 || total_bytes > m_impl->m_options.max_table_bytes)
-                        return data_loss(ctx, "the server announced " +
-                                                  std::to_string(band_count) + " bands, " +
-                                                  std::to_string(total_bytes) + " bytes");
-                    bytes.reserve(total_bytes);
-                }
-                if (band.band_count() != band_count || band.total_bytes() != total_bytes ||
-                    band.band_index() != next_band || band.offset() != bytes.size() ||
-                    band.data().size() > total_bytes - bytes.size() ||
-                    (band.data().empty() && total_bytes > 0))
-                    return data_loss(ctx, "band " + std::to_string(band.band_index()) +
-                                              " is out of order or inconsistent (expected band " +
-                                              std::to_string(next_band) + " at offset " +
-                                              std::to_string(bytes.size()) + ")");
-                bytes.insert(bytes.end(), band.data().begin(), band.data().end());
-                ++next_band;
+                if (std::string problem = assembly.accept(band); !problem.empty())
+                    return data_loss(ctx, std::move(problem));
                 progressed = true;
                 {
-                    std::lock_guard lock(m_impl->m_mutex);
-                    ++m_impl->m_stats.bands_received;
-                    m_impl->m_stats.table_bytes += band.data().size();
+                    std::lock_guard lock(impl.m_mutex);
+                    ++impl.m_stats.bands_received;
+                    impl.m_stats.table_bytes += band.data().size();
                     // The gRPC message prefix (flag + u32 length) precedes each message.
-                    m_impl->m_stats.wire_bytes += band.ByteSizeLong() + 5;
+                    impl.m_stats.wire_bytes += band.ByteSizeLong() + 5;
                 }
                 if (on_band)
-                    on_band(next_band, band_count);
+                    on_band(assembly.next_band(), assembly.band_count());
             }
             grpc::Status status = reader->Finish();
-            if (status.ok() && (band_count == 0 || next_band < band_count))
+            if (status.ok() && !assembly.complete())
                 // The stream ended early without an error: resume from the next band.
                 return grpc::Status(grpc::StatusCode::UNAVAILABLE,
                                     "table stream ended after band " +
-                                        std::to_string(next_band) + " of " +
-                                        std::to_string(band_count));
+                                        std::to_string(assembly.next_band()) + " of " +
+                                        std::to_string(assembly.band_count()));
             return status;
         }));
-    if (bytes.size() != total_bytes)
-        return fail(ErrorCode::io_error, m_impl->prefix("StreamTable") + "received " +
-                                             std::to_string(bytes.size()) + " of " +
-                                             std::to_string(total_bytes) + " bytes");
-    auto table = table::deserialize(bytes);
+    auto table = table::deserialize(assembly.bytes());
     if (!table)
-        return fail(ErrorCode::io_error, m_impl->prefix("StreamTable") + "table " +
-                                             short_key(key) +
+        return fail(ErrorCode::io_error, impl.prefix("StreamTable") + "table " +
+                                             table::short_key(key) +
                                              " does not decode: " + table.error().message);
     if (table->header().key != key)
-        return fail(ErrorCode::io_error, m_impl->prefix("StreamTable") + "asked for table " +
-                                             short_key(key) + ", got " +
-                                             short_key(table->header().key));
+        return fail(ErrorCode::io_error, impl.prefix("StreamTable") + "asked for table " +
+                                             table::short_key(key) + ", got " +
+                                             table::short_key(table->header().key));
+    return std::move(*table);
+}
+
+Result<table::Table> CacheClient::fetch_table(
+    const table::TableKey& key,
+    const std::function<void(std::uint32_t, std::uint32_t)>& on_band) {
+    CAUSTICS_TRY_ASSIGN(table::Table table, stream_table(*m_impl, key, false, on_band));
     std::lock_guard lock(m_impl->m_mutex);
     ++m_impl->m_stats.tables_fetched;
-    return std::move(*table);
+    return table;
 }
 
 }  // namespace caustics::net

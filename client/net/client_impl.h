@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -177,5 +178,15 @@ struct CacheClient::Impl {
     mutable std::mutex m_mutex;  // guards m_stats
     ClientStats m_stats;
 };
+
+// Streams the table `key` (StreamTable; an inspection read, which records no use, when
+// `inspect`), reassembled by BandAssembly (key, order and size checked) and resumed at
+// the first missing band after a dropped stream, under the retry rule; on_band(done,
+// total) after each band. Fails as with_retries, DATA_LOSS (io_error, no retry) for
+// bands that do not fit, io_error for a table that does not decode or has another key.
+// Defined in cache_stream.cpp.
+Result<table::Table> stream_table(CacheClient::Impl& impl, const table::TableKey& key,
+                                  bool inspect,
+                                  const std::function<void(std::uint32_t, std::uint32_t)>& on_band);
 
 }  // namespace caustics::net

@@ -5,6 +5,7 @@
 #include <memory>
 #include <set>
 
+#include "common/table/key_text.h"
 #include "common/util/progress.h"
 
 namespace caustics::net {
@@ -14,10 +15,10 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string label_of(const TableRequest& request) {
-    return std::string(scene::chain_name(request.spec.chain)) + " light " +
-           std::to_string(request.spec.light) + " receiver " +
-           std::to_string(request.spec.receiver);
+std::string label_of(const bounds::TablePlan& request) {
+    return std::string(scene::chain_name(request.chain)) + " light " +
+           std::to_string(request.light_index) + " receiver " +
+           std::to_string(request.receiver.index);
 }
 
 void say(const FetchOptions& options, const std::string& line) {
@@ -26,7 +27,7 @@ void say(const FetchOptions& options, const std::string& line) {
 }
 
 // Follows the job of `request` with a progress bar (created once the total is known).
-Result<void> wait_for_job(CacheClient& client, const TableRequest& request,
+Result<void> wait_for_job(CacheClient& client, const bounds::TablePlan& request,
                           const FetchOptions& options) {
     std::unique_ptr<ProgressBar> bar;
     std::uint64_t shown = 0;
@@ -48,11 +49,11 @@ Result<void> wait_for_job(CacheClient& client, const TableRequest& request,
     if (last.phase == RemoteJobPhase::failed)
         return fail(ErrorCode::invalid_argument, "server " + client.target() +
                                                      ": precompute of table " +
-                                                     short_key(request.key) + " (" +
+                                                     table::short_key(request.key) + " (" +
                                                      label_of(request) +
                                                      ") failed: " + last.error);
     return fail(ErrorCode::io_error, "server " + client.target() + ": precompute of table " +
-                                         short_key(request.key) +
+                                         table::short_key(request.key) +
                                          " was interrupted (server shutting down)");
 }
 
@@ -73,7 +74,7 @@ Result<void> upload_missing(CacheClient& client, const SceneRequests& requests,
         const MeshToSend& mesh = requests.meshes[m];
         if (!missing_set.count(mesh.hash))
             continue;
-        say(options, "uploading mesh " + mesh.hash.to_hex().substr(0, 12) + " (" +
+        say(options, "uploading mesh " + mesh.hash.to_hex().substr(0, table::k_log_key_digits) + " (" +
                          std::to_string(mesh.mesh->triangle_count()) + " triangles, " +
                          std::to_string(mesh.canonical_bytes) + " bytes)");
         CAUSTICS_TRY(client.upload_mesh(mesh.hash, *mesh.mesh));
@@ -83,24 +84,24 @@ Result<void> upload_missing(CacheClient& client, const SceneRequests& requests,
 
 }  // namespace
 
-Result<table::Table> adopt_table(table::Table table, const TableRequest& request) {
+Result<table::Table> adopt_table(table::Table table, const bounds::TablePlan& request) {
     const table::TableHeader& header = table.header();
     if (header.key != request.key)
-        return fail(ErrorCode::invalid_argument, "table " + short_key(header.key) +
+        return fail(ErrorCode::invalid_argument, "table " + table::short_key(header.key) +
                                                      " is not the requested " +
-                                                     short_key(request.key));
+                                                     table::short_key(request.key));
     const auto objects = header.tuples.objects();
-    bool same = objects.size() == request.objects.size() && header.chain == request.spec.chain;
+    bool same = objects.size() == request.objects.size() && header.chain == request.chain;
     for (std::size_t k = 0; same && k < objects.size(); ++k)
-        same = objects[k].object == static_cast<std::uint32_t>(request.objects[k].object) &&
+        same = objects[k].object == request.objects[k].object_id &&
                objects[k].triangle_count == request.objects[k].triangle_count;
     if (!same || header.res != static_cast<std::uint32_t>(request.grid_resolution))
         return fail(ErrorCode::invalid_argument,
-                    "table " + short_key(header.key) +
+                    "table " + table::short_key(header.key) +
                         ": its chain, grid or tuple space (object ids, triangle counts) "
                         "differs from the scene's");
-    const auto light = static_cast<std::uint32_t>(request.spec.light);
-    const auto receiver = static_cast<std::uint32_t>(request.spec.receiver);
+    const std::uint32_t light = request.light_index;
+    const std::uint32_t receiver = request.receiver.index;
     if (header.light == light && header.receiver == receiver)
         return table;
     table::TableHeader adopted = header;
@@ -123,29 +124,29 @@ Result<std::vector<table::Table>> fetch_scene_tables(CacheClient& client,
 
     // 1. Which tables the server lacks: only their meshes are needed.
     std::set<std::size_t> meshes_needed;
-    for (const TableRequest& request : requests.tables) {
+    for (const bounds::TablePlan& request : requests.tables) {
         CAUSTICS_TRY_ASSIGN(const RemoteTableInfo info, client.table_info(request.key));
         if (info.state != RemoteTableState::complete)
-            for (const SpecularObjectSpec& object : request.objects)
-                meshes_needed.insert(object.mesh);
+            for (const bounds::PlanObject& object : request.objects)
+                meshes_needed.insert(requests.mesh_index(object.mesh_hash));
     }
     // 2. Upload only the meshes the server lacks.
     CAUSTICS_TRY(upload_missing(client, requests, meshes_needed, options, r));
     // 3. Request every table (a hit or a miss is counted by the server), then wait for
     //    the jobs of the misses.
     std::vector<PrecomputeTicket> tickets;
-    for (const TableRequest& request : requests.tables) {
+    for (const bounds::TablePlan& request : requests.tables) {
         auto requested = client.request_precompute(request);
         if (!requested && requested.error().code == ErrorCode::not_found) {
             // A mesh went missing since step 1 (the table was evicted meanwhile).
             std::set<std::size_t> needed;
-            for (const SpecularObjectSpec& object : request.objects)
-                needed.insert(object.mesh);
+            for (const bounds::PlanObject& object : request.objects)
+                needed.insert(requests.mesh_index(object.mesh_hash));
             CAUSTICS_TRY(upload_missing(client, requests, needed, options, r));
             requested = client.request_precompute(request);
         }
         CAUSTICS_TRY_ASSIGN(PrecomputeTicket ticket, std::move(requested));
-        say(options, "table " + short_key(request.key) + " (" + label_of(request) + "): " +
+        say(options, "table " + table::short_key(request.key) + " (" + label_of(request) + "): " +
                          (ticket.complete ? std::string("cached")
                                           : "precomputing on the server (job " +
                                                 std::to_string(ticket.job_id) +
@@ -167,7 +168,7 @@ Result<std::vector<table::Table>> fetch_scene_tables(CacheClient& client,
     // 4. Stream the tables.
     const auto fetch_start = std::chrono::steady_clock::now();
     std::vector<table::Table> tables;
-    for (const TableRequest& request : requests.tables) {
+    for (const bounds::TablePlan& request : requests.tables) {
         std::unique_ptr<ProgressBar> bar;
         std::uint32_t shown = 0;
         CAUSTICS_TRY_ASSIGN(

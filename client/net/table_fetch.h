@@ -53,6 +53,6 @@ Result<std::vector<table::Table>> fetch_scene_tables(CacheClient& client,
 // Returns `table` with its header's light and receiver set to those of `request`
 // (unchanged when they already match), or invalid_argument when its key or tuple space
 // (object ids and triangle counts) differ from the request's.
-Result<table::Table> adopt_table(table::Table table, const TableRequest& request);
+Result<table::Table> adopt_table(table::Table table, const bounds::TablePlan& request);
 
 }  // namespace caustics::net

@@ -8,7 +8,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "common/bounds/table_key.h"
+#include "common/bounds/table_plan.h"
 #include "common/geometry/mesh.h"
 
 namespace caustics::render {
@@ -49,19 +49,11 @@ std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables) {
 
 std::vector<CoveredChain> covered_chains(const scene::Scene& scene) {
     std::vector<CoveredChain> out;
-    for (scene::Chain chain : scene.effects.chains) {
-        if (table::is_two_bounce(chain))
-            continue;  // compute_tables lists these as skipped
-        const std::vector<int> objects = bounds::specular_objects_for(scene, chain);
-        if (objects.empty())
-            continue;
-        for (std::size_t l = 0; l < scene.lights.size(); ++l)
-            for (std::size_t r = 0; r < scene.receivers.size(); ++r) {
-                CoveredChain c{chain, l, r, {}};
-                for (int o : objects)
-                    c.objects.push_back(static_cast<std::uint32_t>(o));
-                out.push_back(std::move(c));
-            }
+    for (const bounds::TablePlan& plan : bounds::plan_tables(scene).tables) {
+        CoveredChain c{plan.chain, plan.light_index, plan.receiver.index, {}};
+        for (const bounds::PlanObject& o : plan.objects)
+            c.objects.push_back(o.object_id);
+        out.push_back(std::move(c));
     }
     return out;
 }

@@ -56,10 +56,9 @@ struct CoveredChain {
 // order.
 std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables);
 
-// Returns what bounds::compute_tables would compute for the scene without computing it:
-// every one-bounce chain (R, T) in scene.effects with specular objects of its kind
-// (bounds::specular_objects_for), for every light and receiver. Lighttrace mode uses it
-// (it needs no tables); a unit test keeps it equal to covered_chains(compute_tables()).
+// Returns the chains of bounds::plan_tables(scene), the tables compute_tables would
+// compute, without computing them. Lighttrace mode uses it (it needs no tables); a unit
+// test keeps it equal to covered_chains(compute_tables()).
 std::vector<CoveredChain> covered_chains(const scene::Scene& scene);
 
 // The emission cone of one light.

@@ -1,9 +1,21 @@
 // SPDX-License-Identifier: Apache-2.0
 // Parameters of the quadtree bounder (ALGORITHM-precompute §6, §8) and the stored
 // marker for "no finite bound".
+//
+// for_each_bound_param is the ONE list of the parameters: the cache key text
+// (describe_table_key), the table header's parameters text, the scene's values
+// (bound_params_of), validation (validate_bound_params), the caustics.v1 codec
+// (proto/codec, by field name) and the server's job rows all iterate it. A new parameter
+// is a member of BoundParams plus one line in for_each_bound_param (and a field of the
+// same name in caustics.v1.BoundingParams, which the codec's test checks). It changes
+// every cache key (a new line in the key text), as a bounder change must.
 #pragma once
 
 #include <limits>
+#include <string>
+
+#include "common/scene/scene.h"
+#include "common/util/result.h"
 
 namespace caustics::bounds {
 
@@ -34,5 +46,41 @@ struct BoundParams {
     // remaining boxes become leaves with their current (conservative) bounds.
     long max_nodes_per_triangle = 2'000'000;
 };
+
+// What is known about one parameter besides its value.
+struct BoundParamInfo {
+    const char* name;  // key text, header text, proto field and JSON name
+    // The admissible values: lo < x (lo_open) or lo <= x, and x <= hi; finite.
+    double lo;
+    bool lo_open;
+    double hi;
+    // The scene's "caustics" member that sets it, or nullptr (then the default is used).
+    // These parameters, in this order, are also the table header's parameters text.
+    Real scene::CausticsParams::*scene_field;
+};
+
+// Calls f(info, value) for every parameter of `p` (BoundParams or const BoundParams), in
+// the order of the key text. Changing the order or a name changes every cache key.
+template <typename Params, typename F>
+void for_each_bound_param(Params& p, F&& f) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    using C = scene::CausticsParams;
+    f(BoundParamInfo{"alpha", 1.0, true, inf, &C::alpha}, p.alpha);
+    f(BoundParamInfo{"sigma", 0.0, true, inf, &C::sigma}, p.sigma);
+    f(BoundParamInfo{"min_box", 0.0, true, 1.0, &C::min_box}, p.min_box);
+    f(BoundParamInfo{"tolerance", 0.0, false, inf, &C::tolerance}, p.tolerance);
+    f(BoundParamInfo{"sign_split_min_area", 0.0, false, inf, nullptr}, p.sign_split_min_area);
+    f(BoundParamInfo{"min_irradiance_floor", 0.0, true, inf, nullptr}, p.min_irradiance_floor);
+    f(BoundParamInfo{"max_nodes_per_triangle", 1.0, false, inf, nullptr},
+      p.max_nodes_per_triangle);
+}
+
+// Returns the bounding parameters of the scene: its "caustics" values where it has one
+// (BoundParamInfo::scene_field), the defaults otherwise.
+BoundParams bound_params_of(const scene::Scene& scene);
+
+// Returns success, or invalid_argument "<prefix><name>: must be ..." for the first
+// parameter outside its range (or not finite).
+Result<void> validate_bound_params(const BoundParams& p, const std::string& prefix);
 
 }  // namespace caustics::bounds

@@ -16,39 +16,30 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-std::string parameters_text(const scene::Scene& scene, const BoundParams& p) {
-    char text[256];
-    std::snprintf(text, sizeof text,
-                  "{\"alpha\": %.17g, \"sigma\": %.17g, \"min_box\": %.17g, "
-                  "\"tolerance\": %.17g, \"grid_resolution\": %d, \"bounder\": %d}",
-                  p.alpha, p.sigma, p.min_box, p.tolerance, scene.caustics.grid_resolution,
-                  k_bounder_version);
-    return text;
-}
-
 }  // namespace
 
-table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
-                           const BoundParams& params, const ComputeOptions& options,
-                           TableReport* report) {
+table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh* const> meshes,
+                           const ComputeOptions& options, TableReport* report) {
     const auto start = std::chrono::steady_clock::now();
-    const int res = scene.caustics.grid_resolution;
+    const TableSpec spec = spec_of(plan);
+    const BoundParams& params = plan.params;
+    const int res = plan.grid_resolution;
     // The tuple space: every specular object of the chain, all triangle ids.
     std::vector<table::TupleObject> objects;
     struct Item {
-        int object;
+        std::size_t object;  // index into plan.objects
         std::uint32_t triangle;
         std::uint32_t tuple;
     };
     std::vector<Item> items;
     std::uint32_t offset = 0;
-    for (int o : specular_objects_for(scene, spec.chain)) {
-        const auto& mesh = scene.mesh_of(static_cast<std::size_t>(o));
+    for (std::size_t k = 0; k < plan.objects.size(); ++k) {
+        const geometry::Mesh& mesh = *meshes[k];
         const auto count = static_cast<std::uint32_t>(mesh.triangle_count());
-        objects.push_back(table::TupleObject{static_cast<std::uint32_t>(o), count});
+        objects.push_back(table::TupleObject{plan.objects[k].object_id, count});
         for (std::uint32_t t = 0; t < count; ++t)
             if (!mesh.is_degenerate(t))
-                items.push_back(Item{o, t, offset + t});
+                items.push_back(Item{k, t, offset + t});
         offset += count;
     }
     table::TableHeader header;
@@ -57,12 +48,12 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     header.receiver = static_cast<std::uint32_t>(spec.receiver);
     header.res = static_cast<std::uint32_t>(res);
     header.tuples = table::TupleSpace(objects);
-    header.parameters = parameters_text(scene, params);
-    header.key = table_key(scene, spec, params);
+    header.parameters = header_parameters_text(plan);
+    header.key = plan.key;
     table::TableBuilder builder(header);
 
-    const Vec3 light = scene.lights[static_cast<std::size_t>(spec.light)].position;
-    const auto& receiver = scene.receivers[static_cast<std::size_t>(spec.receiver)].quad;
+    const Vec3 light = plan.light_position;
+    const auto& receiver = plan.receiver.quad;
     const int threads = options.threads > 0 ? options.threads : default_thread_count();
     const int workers = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
     // Per-worker state, each on its own cache lines (no false sharing between workers).
@@ -83,11 +74,11 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     parallel_for(items.size(), workers, [&](std::size_t k, int w) {
         const auto t0 = std::chrono::steady_clock::now();
         const Item& item = items[k];
-        const auto& mesh = scene.mesh_of(static_cast<std::size_t>(item.object));
+        const geometry::Mesh& mesh = *meshes[item.object];
         TriangleJob job;
         job.triangle = specular_triangle_of(mesh, item.triangle);
         job.chain = spec.chain;
-        job.ior = scene.material_of(static_cast<std::size_t>(item.object)).ior;
+        job.ior = plan.objects[item.object].material.ior;
         Worker& ws = worker_state[static_cast<std::size_t>(w)];
         auto& st = ws.stats;
         const std::vector<CellBound> cells =
@@ -119,6 +110,21 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     return table;
 }
 
+std::vector<const geometry::Mesh*> plan_meshes(const scene::Scene& scene, const TablePlan& plan) {
+    std::vector<const geometry::Mesh*> out;
+    out.reserve(plan.objects.size());
+    for (const PlanObject& o : plan.objects)
+        out.push_back(&scene.mesh_of(o.object_id));
+    return out;
+}
+
+table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
+                           const BoundParams& params, const ComputeOptions& options,
+                           TableReport* report) {
+    const TablePlan plan = plan_table(scene, spec, params);
+    return compute_table(plan, plan_meshes(scene, plan), options, report);
+}
+
 Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options) {
     const int res = scene.caustics.grid_resolution;
     if (res > k_max_bounds_res)
@@ -126,23 +132,13 @@ Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOpt
                     scene.display_name + ": caustics.grid_resolution: " + std::to_string(res) +
                         " exceeds the bounder's limit of " +
                         std::to_string(k_max_bounds_res));
-    const BoundParams params = bound_params_of(scene);
+    const ScenePlan plan = plan_tables(scene);
     ComputeResult out;
-    for (scene::Chain chain : scene.effects.chains) {
-        if (chain != scene::Chain::R && chain != scene::Chain::T) {
-            out.skipped.push_back(std::string(scene::chain_name(chain)) +
-                                  ": two-bounce chains are not implemented yet; no table");
-            continue;
-        }
-        if (specular_objects_for(scene, chain).empty())
-            continue;
-        for (std::size_t l = 0; l < scene.lights.size(); ++l)
-            for (std::size_t r = 0; r < scene.receivers.size(); ++r) {
-                const TableSpec spec{chain, static_cast<int>(l), static_cast<int>(r)};
-                TableReport report;
-                out.tables.push_back(compute_table(scene, spec, params, options, &report));
-                out.reports.push_back(report);
-            }
+    out.skipped = plan.skipped;
+    for (const TablePlan& table : plan.tables) {
+        TableReport report;
+        out.tables.push_back(compute_table(table, plan_meshes(scene, table), options, &report));
+        out.reports.push_back(report);
     }
     return out;
 }

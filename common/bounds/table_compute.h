@@ -5,10 +5,12 @@
 
 #include <cstddef>
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "common/bounds/table_key.h"
+#include "common/bounds/table_plan.h"
 #include "common/bounds/triangle_bounder.h"
 #include "common/table/table.h"
 #include "common/util/result.h"
@@ -39,17 +41,23 @@ struct ComputeResult {
     std::vector<std::string> skipped;  // chains called for but not computed, with reason
 };
 
-// Returns the tables of the one-bounce chains (R, T) in scene.effects, for every light
-// and receiver; two-bounce chains are listed in `skipped` (not implemented yet). Fails
-// (invalid_argument) if the grid resolution exceeds k_max_bounds_res.
+// Returns the tables of plan_tables(scene), in its order; its skipped chains are listed
+// in `skipped`. Fails (invalid_argument) if the grid resolution exceeds
+// k_max_bounds_res.
 Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options);
 
-// Computes one table (the building block of compute_tables).
+// Computes the table of `plan` (the building block of compute_tables and of the server's
+// jobs): meshes[k] is the world-space mesh of plan.objects[k] (hashing to its
+// mesh_hash). The header carries plan.key.
+table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh* const> meshes,
+                           const ComputeOptions& options, TableReport* report);
+
+// The same for plan_table(scene, spec, params) with the scene's meshes.
 table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
                            const BoundParams& params, const ComputeOptions& options,
                            TableReport* report);
 
-// Dense per-thread splat grids cost 16 bytes per cell: 4096^2 cells = 256 MiB per thread.
-inline constexpr int k_max_bounds_res = 4096;
+// Returns the meshes of the plan's objects in `scene` (for compute_table).
+std::vector<const geometry::Mesh*> plan_meshes(const scene::Scene& scene, const TablePlan& plan);
 
 }  // namespace caustics::bounds

@@ -6,28 +6,18 @@
 #define XXH_INLINE_ALL
 #include <xxhash.h>
 
-#include "common/scene/mesh_hash.h"
-
 namespace caustics::bounds {
 namespace {
 
-void field(std::string& out, const char* name, double v) {
+// "%.17g" of v.
+std::string g17_signed(double v) {
     char text[64];
-    std::snprintf(text, sizeof text, "%.17g", v + 0.0);  // -0 prints as 0
-    out += name;
-    out += '=';
-    out += text;
-    out += '\n';
+    std::snprintf(text, sizeof text, "%.17g", v);
+    return text;
 }
 
-void field(std::string& out, const char* name, const Vec3& v) {
-    char text[128];
-    std::snprintf(text, sizeof text, "%.17g %.17g %.17g", v.x + 0.0, v.y + 0.0, v.z + 0.0);
-    out += name;
-    out += '=';
-    out += text;
-    out += '\n';
-}
+// "%.17g", with -0 printed as 0 (the key text).
+std::string g17(double v) { return g17_signed(v + 0.0); }
 
 void field(std::string& out, const char* name, const std::string& v) {
     out += name;
@@ -36,59 +26,38 @@ void field(std::string& out, const char* name, const std::string& v) {
     out += '\n';
 }
 
+void field(std::string& out, const char* name, double v) { field(out, name, g17(v)); }
+
+void field(std::string& out, const char* name, const Vec3& v) {
+    field(out, name, g17(v.x) + " " + g17(v.y) + " " + g17(v.z));
+}
+
 }  // namespace
 
-BoundParams bound_params_of(const scene::Scene& scene) {
-    BoundParams p;
-    p.alpha = scene.caustics.alpha;
-    p.sigma = scene.caustics.sigma;
-    p.min_box = scene.caustics.min_box;
-    p.tolerance = scene.caustics.tolerance;
-    return p;
-}
-
-std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain) {
-    const auto wanted = chain == scene::Chain::R ? scene::MaterialType::conductor
-                                                 : scene::MaterialType::dielectric;
-    std::vector<int> out;
-    for (std::size_t o = 0; o < scene.objects.size(); ++o)
-        if (scene.material_of(o).type == wanted && !scene.objects[o].receiver)
-            out.push_back(static_cast<int>(o));
-    return out;
-}
-
-std::string describe_table_key(const scene::Scene& scene, const TableSpec& spec,
-                               const BoundParams& params) {
+std::string describe_table_key(const TablePlan& plan) {
     std::string out;
     field(out, "table_format", std::to_string(table::k_table_format_version));
     field(out, "bounder", std::to_string(k_bounder_version));
-    field(out, "chain", std::string(scene::chain_name(spec.chain)));
-    field(out, "light", scene.lights[static_cast<std::size_t>(spec.light)].position);
-    const auto& quad = scene.receivers[static_cast<std::size_t>(spec.receiver)].quad;
-    field(out, "receiver_origin", quad.origin);
-    field(out, "receiver_edge_u", quad.edge_u);
-    field(out, "receiver_edge_v", quad.edge_v);
-    field(out, "grid_resolution", std::to_string(scene.caustics.grid_resolution));
-    field(out, "alpha", params.alpha);
-    field(out, "sigma", params.sigma);
-    field(out, "min_box", params.min_box);
-    field(out, "tolerance", params.tolerance);
-    field(out, "sign_split_min_area", params.sign_split_min_area);
-    field(out, "min_irradiance_floor", params.min_irradiance_floor);
-    field(out, "max_nodes_per_triangle", static_cast<double>(params.max_nodes_per_triangle));
-    for (int o : specular_objects_for(scene, spec.chain)) {
-        const auto object = static_cast<std::size_t>(o);
-        field(out, "object", std::to_string(o));
-        field(out, "mesh", scene::hash_mesh(scene.mesh_of(object)).to_hex());
-        if (spec.chain == scene::Chain::T)
-            field(out, "ior", scene.material_of(object).ior);
+    field(out, "chain", std::string(scene::chain_name(plan.chain)));
+    field(out, "light", plan.light_position);
+    field(out, "receiver_origin", plan.receiver.quad.origin);
+    field(out, "receiver_edge_u", plan.receiver.quad.edge_u);
+    field(out, "receiver_edge_v", plan.receiver.quad.edge_v);
+    field(out, "grid_resolution", std::to_string(plan.grid_resolution));
+    for_each_bound_param(plan.params, [&](const BoundParamInfo& info, const auto& value) {
+        field(out, info.name, static_cast<double>(value));
+    });
+    for (const PlanObject& o : plan.objects) {
+        field(out, "object", std::to_string(o.object_id));
+        field(out, "mesh", o.mesh_hash.to_hex());
+        if (plan.chain == scene::Chain::T)
+            field(out, "ior", o.material.ior);
     }
     return out;
 }
 
-table::TableKey table_key(const scene::Scene& scene, const TableSpec& spec,
-                          const BoundParams& params) {
-    const std::string text = describe_table_key(scene, spec, params);
+table::TableKey table_key(const TablePlan& plan) {
+    const std::string text = describe_table_key(plan);
     const XXH128_hash_t h = XXH3_128bits(text.data(), text.size());
     XXH128_canonical_t canonical;
     XXH128_canonicalFromHash(&canonical, h);
@@ -96,6 +65,27 @@ table::TableKey table_key(const scene::Scene& scene, const TableSpec& spec,
     for (std::size_t k = 0; k < key.size(); ++k)
         key[k] = canonical.digest[k];
     return key;
+}
+
+std::string describe_table_key(const scene::Scene& scene, const TableSpec& spec,
+                               const BoundParams& params) {
+    return describe_table_key(plan_table(scene, spec, params));
+}
+
+table::TableKey table_key(const scene::Scene& scene, const TableSpec& spec,
+                          const BoundParams& params) {
+    return plan_table(scene, spec, params).key;
+}
+
+std::string header_parameters_text(const TablePlan& plan) {
+    std::string out = "{";
+    for_each_bound_param(plan.params, [&](const BoundParamInfo& info, const auto& value) {
+        if (info.scene_field)
+            out += "\"" + std::string(info.name) + "\": " + g17_signed(static_cast<double>(value)) + ", ";
+    });
+    out += "\"grid_resolution\": " + std::to_string(plan.grid_resolution) +
+           ", \"bounder\": " + std::to_string(k_bounder_version) + "}";
+    return out;
 }
 
 }  // namespace caustics::bounds

@@ -3,6 +3,7 @@
 # per-cell sampler (gamma, bins).
 target_sources(caustics_common PRIVATE
   cell_sampler.cpp
+  key_text.cpp
   table.cpp
   table_builder.cpp
   table_csv.cpp

@@ -1,16 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "server/jobs/plan_meshes.h"
 
-#include "common/bounds/table_key.h"
 #include "server/jobs/mesh_codec.h"
 
 namespace caustics::jobs {
 
-Result<scene::Scene> load_slice_scene(store::Store& store, const SliceSpec& slice) {
-    CAUSTICS_TRY(validate_slice(slice));
+Result<std::vector<geometry::Mesh>> load_plan_meshes(store::Store& store,
+                                                     const bounds::TablePlan& plan) {
+    CAUSTICS_TRY(bounds::validate_plan(plan));
     std::vector<geometry::Mesh> meshes;
-    meshes.reserve(slice.objects.size());
-    for (const SliceObject& o : slice.objects) {
+    meshes.reserve(plan.objects.size());
+    for (const bounds::PlanObject& o : plan.objects) {
         CAUSTICS_TRY_ASSIGN(auto bytes, store.get_mesh(o.mesh_hash));
         if (!bytes)
             return fail(ErrorCode::not_found, "mesh " + o.mesh_hash.to_hex() +
@@ -20,19 +20,24 @@ Result<scene::Scene> load_slice_scene(store::Store& store, const SliceSpec& slic
         if (!mesh)
             return fail(mesh.error().code,
                         "stored mesh " + o.mesh_hash.to_hex() + ": " + mesh.error().message);
+        mesh->name = "mesh " + o.mesh_hash.to_hex();
         meshes.push_back(std::move(*mesh));
     }
-    return build_scene(slice, std::move(meshes));
+    return meshes;
 }
 
-std::string short_key(const table::TableKey& key) {
-    return store::key_to_hex(key).substr(0, 8);
+std::vector<const geometry::Mesh*> mesh_pointers(const std::vector<geometry::Mesh>& meshes) {
+    std::vector<const geometry::Mesh*> out;
+    out.reserve(meshes.size());
+    for (const geometry::Mesh& m : meshes)
+        out.push_back(&m);
+    return out;
 }
 
-std::uint64_t bounded_triangles(const scene::Scene& scene, scene::Chain chain) {
+std::uint64_t bounded_triangles(const std::vector<geometry::Mesh>& meshes) {
     std::uint64_t total = 0;
-    for (int o : bounds::specular_objects_for(scene, chain))
-        total += scene.mesh_of(static_cast<std::size_t>(o)).usable_triangle_count();
+    for (const geometry::Mesh& m : meshes)
+        total += m.usable_triangle_count();
     return total;
 }
 

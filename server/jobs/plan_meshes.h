@@ -1,29 +1,30 @@
 // SPDX-License-Identifier: Apache-2.0
-// Loading the scene of a SliceSpec from the store's meshes, and short key spellings for
-// logs.
+// The meshes of a table plan, read from the store's canonical mesh bytes: what a job
+// hands to bounds::compute_table.
 #pragma once
 
-#include <string>
+#include <cstdint>
+#include <vector>
 
-#include "common/scene/scene.h"
-#include "common/table/table.h"
+#include "common/bounds/table_plan.h"
+#include "common/geometry/mesh.h"
 #include "common/util/result.h"
-#include "server/jobs/plan_json.h"
 #include "server/store/store.h"
 
 namespace caustics::jobs {
 
-// Returns build_scene(slice, meshes) with each mesh read from `store` (get_mesh, which
-// re-verifies its hash) and decoded. Fails not_found naming the first mesh that is
-// absent (or was corrupt and is now deleted: upload it again), invalid_argument when the
-// slice or a stored mesh is invalid, or the store's error.
-Result<scene::Scene> load_slice_scene(store::Store& store, const SliceSpec& slice);
+// Returns the mesh of each of the plan's objects (in object order), read from `store`
+// (get_mesh, which re-verifies its hash) and decoded. Fails not_found naming the first
+// mesh that is absent (or was corrupt and is now deleted: upload it again),
+// invalid_argument when the plan or a stored mesh is invalid, or the store's error.
+Result<std::vector<geometry::Mesh>> load_plan_meshes(store::Store& store,
+                                                     const bounds::TablePlan& plan);
 
-// Returns the first 8 hex digits of `key` (log lines name tables by this short key).
-std::string short_key(const table::TableKey& key);
+// Returns pointers to `meshes` (the span bounds::compute_table takes).
+std::vector<const geometry::Mesh*> mesh_pointers(const std::vector<geometry::Mesh>& meshes);
 
-// Returns the non-degenerate triangles of the slice's chain objects in `scene` (what a
-// job bounds, i.e. its progress total).
-std::uint64_t bounded_triangles(const scene::Scene& scene, scene::Chain chain);
+// Returns the non-degenerate triangles of `meshes` (what a job bounds, i.e. its progress
+// total).
+std::uint64_t bounded_triangles(const std::vector<geometry::Mesh>& meshes);
 
 }  // namespace caustics::jobs

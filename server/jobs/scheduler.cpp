@@ -10,10 +10,12 @@
 #include <fmt/format.h>
 
 #include "common/bounds/table_compute.h"
+#include "common/table/key_text.h"
 #include "common/table/table_io.h"
 #include "common/util/log.h"
-#include "server/jobs/scheduler_job.h"
+#include "server/jobs/plan_json.h"
 #include "server/jobs/plan_meshes.h"
+#include "server/jobs/scheduler_job.h"
 
 namespace caustics::jobs {
 namespace {
@@ -48,31 +50,32 @@ Result<std::size_t> Scheduler::recover() {
     CAUSTICS_TRY_ASSIGN(std::vector<store::JobRecord> rows, m_store.recover_jobs());
     std::size_t requeued = 0;
     for (const store::JobRecord& row : rows) {
-        auto slice = slice_from_json(std::string(row.spec.begin(), row.spec.end()));
-        if (!slice) {
-            log::error(fmt::format("job for table {} not restarted: {}", short_key(row.key),
-                                   slice.error().message));
-            CAUSTICS_TRY(m_store.fail_job(row.key, slice.error().message));
+        auto plan = plan_from_json(std::string(row.spec.begin(), row.spec.end()));
+        if (!plan) {
+            log::error(fmt::format("job for table {} not restarted: {}", table::short_key(row.key),
+                                   plan.error().message));
+            CAUSTICS_TRY(m_store.fail_job(row.key, plan.error().message));
             continue;
         }
         std::lock_guard<std::mutex> lock(m_mutex);
         auto job = std::make_shared<Job>();
         job->id = m_next_id++;
         job->key = row.key;
-        job->slice = std::move(*slice);
+        job->plan = std::move(*plan);  // its key is checked against row.key when it runs
         m_jobs[job->id] = job;
         m_by_key[job->key] = job;
         m_queue.push_back(job);
         ++requeued;
         log::info(fmt::format("job {} table {} restarted (attempt {})", job->id,
-                              short_key(job->key), row.attempts + 1));
+                              table::short_key(job->key), row.attempts + 1));
     }
     m_changed.notify_all();
     return requeued;
 }
 
-Result<Submission> Scheduler::submit(const TableKey& key, const SliceSpec& slice,
-                                     std::shared_ptr<const scene::Scene> scene) {
+Result<Submission> Scheduler::submit(const bounds::TablePlan& plan,
+                                     std::shared_ptr<const std::vector<geometry::Mesh>> meshes) {
+    const TableKey& key = plan.key;
     std::lock_guard<std::mutex> lock(m_mutex);
     if (m_stopping)
         return Submission{Submission::Kind::stopping, 0};
@@ -85,19 +88,19 @@ Result<Submission> Scheduler::submit(const TableKey& key, const SliceSpec& slice
         return Submission{Submission::Kind::queue_full, 0};
     store::JobRecord row;
     row.key = key;
-    const std::string spec = slice_to_json(slice);
+    const std::string spec = plan_to_json(plan);
     row.spec.assign(spec.begin(), spec.end());
-    row.mesh_hashes = slice_mesh_hashes(slice);
+    row.mesh_hashes = bounds::mesh_hashes_of(plan);
     CAUSTICS_TRY(m_store.enqueue_job(row));
     auto job = std::make_shared<Job>();
     job->id = m_next_id++;
     job->key = key;
-    job->slice = slice;
-    job->scene = std::move(scene);
+    job->plan = plan;
+    job->meshes = std::move(meshes);
     m_jobs[job->id] = job;
     m_by_key[key] = job;
     m_queue.push_back(job);
-    log::info(fmt::format("job {} table {} queued ({} ahead)", job->id, short_key(key),
+    log::info(fmt::format("job {} table {} queued ({} ahead)", job->id, table::short_key(key),
                           m_queue.size() - 1));
     m_changed.notify_all();
     return Submission{Submission::Kind::queued, job->id};
@@ -149,7 +152,7 @@ void Scheduler::dispatch_loop() {
 }
 
 void Scheduler::run(const std::shared_ptr<Job>& job) {
-    const std::string key = short_key(job->key);
+    const std::string key = table::short_key(job->key);
     {
         std::lock_guard<std::mutex> lock(m_write_mutex);
         if (m_abandoned)
@@ -158,22 +161,22 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
             log::warn(fmt::format("job {} table {}: {}", job->id, key,
                                   started.error().message));
     }
-    std::shared_ptr<const scene::Scene> scene = job->scene;
-    if (!scene) {
-        auto rebuilt = load_slice_scene(m_store, job->slice);
-        if (!rebuilt)
-            return finish(job, JobPhase::failed, rebuilt.error().message);
-        scene = std::make_shared<const scene::Scene>(std::move(*rebuilt));
+    std::shared_ptr<const std::vector<geometry::Mesh>> meshes = job->meshes;
+    if (!meshes) {
+        auto loaded = load_plan_meshes(m_store, job->plan);
+        if (!loaded)
+            return finish(job, JobPhase::failed, loaded.error().message);
+        meshes = std::make_shared<const std::vector<geometry::Mesh>>(std::move(*loaded));
     }
     {
         std::lock_guard<std::mutex> lock(m_mutex);
-        job->total = bounded_triangles(*scene, job->slice.chain);
+        job->total = bounded_triangles(*meshes);
         ++job->version;
     }
     m_changed.notify_all();
     log::info(fmt::format("job {} table {} started ({} {} triangles, res {})", job->id, key,
-                          job->total, scene::chain_name(job->slice.chain),
-                          job->slice.grid_resolution));
+                          job->total, scene::chain_name(job->plan.chain),
+                          job->plan.grid_resolution));
     bounds::ComputeOptions options;
     options.threads = m_options.threads;
     options.progress = false;
@@ -187,8 +190,8 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     std::optional<table::Table> table;
     bounds::TableReport report;
     try {
-        table.emplace(bounds::compute_table(*scene, table_spec_of(job->slice),
-                                            job->slice.params, options, &report));
+        table.emplace(
+            bounds::compute_table(job->plan, mesh_pointers(*meshes), options, &report));
     } catch (const std::exception& e) {
         return finish(job, JobPhase::failed, std::string("bounder failed: ") + e.what());
     }
@@ -197,7 +200,7 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
                       "internal: the computed table's key differs from the job's");
     const std::vector<std::uint8_t> payload = table::serialize(*table);
     const store::TableRecord record = store::make_table_record(
-        *table, slice_mesh_hashes(job->slice), m_options.producer, report.seconds);
+        *table, bounds::mesh_hashes_of(job->plan), m_options.producer, report.seconds);
     std::string put_error;
     {
         std::lock_guard<std::mutex> lock(m_write_mutex);
@@ -221,7 +224,7 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
 
 void Scheduler::finish(const std::shared_ptr<Job>& job, JobPhase phase, std::string error) {
     if (phase == JobPhase::failed) {
-        log::error(fmt::format("job {} table {} failed: {}", job->id, short_key(job->key),
+        log::error(fmt::format("job {} table {} failed: {}", job->id, table::short_key(job->key),
                                error));
         std::lock_guard<std::mutex> lock(m_write_mutex);
         if (m_abandoned)
@@ -233,7 +236,7 @@ void Scheduler::finish(const std::shared_ptr<Job>& job, JobPhase phase, std::str
     job->final_ms = ms_since(job->started);
     job->phase = phase;
     job->error = std::move(error);
-    job->scene.reset();
+    job->meshes.reset();
     ++job->version;
     m_finished.push_back(job->id);
     forget_old_jobs();

@@ -17,10 +17,11 @@
 #include <thread>
 #include <vector>
 
+#include "common/bounds/table_plan.h"
+#include "common/geometry/mesh.h"
 #include "common/scene/scene.h"
 #include "common/table/table.h"
 #include "common/util/result.h"
-#include "server/jobs/plan_json.h"
 #include "server/store/store.h"
 
 namespace caustics::jobs {
@@ -85,13 +86,14 @@ class Scheduler {
     // once, before serving. Fails only on store errors.
     Result<std::size_t> recover();
 
-    // Puts the table `key` of `slice` in the queue unless a job for it is queued or
-    // running (coalesced) or the store already has it (complete: it finished meanwhile).
-    // `scene` is the slice's rebuilt scene (build_scene), kept until the job runs.
+    // Puts the table of `plan` (key plan.key) in the queue unless a job for it is queued
+    // or running (coalesced) or the store already has it (complete: it finished
+    // meanwhile). `meshes` are the plan's meshes (load_plan_meshes), kept until the job
+    // runs.
     // Returns queue_full when max_queued jobs wait already, stopping after
     // stop_dispatch(). Fails only on store errors.
-    Result<Submission> submit(const TableKey& key, const SliceSpec& slice,
-                              std::shared_ptr<const scene::Scene> scene);
+    Result<Submission> submit(const bounds::TablePlan& plan,
+                              std::shared_ptr<const std::vector<geometry::Mesh>> meshes);
 
     // Returns the job `id`, or nullopt when unknown (never seen, or forgotten).
     std::optional<JobStatus> status(std::uint64_t id) const;
@@ -122,7 +124,6 @@ class Scheduler {
 
     void dispatch_loop();
     void run(const std::shared_ptr<Job>& job);
-    Result<std::shared_ptr<const scene::Scene>> rebuild_scene(const SliceSpec& slice);
     void finish(const std::shared_ptr<Job>& job, JobPhase phase, std::string error);
     void on_triangles_done(Job& job, std::uint64_t done);  // bounder threads
     void write_progress(Job& job);                         // bounder threads

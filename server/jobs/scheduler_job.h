@@ -23,8 +23,9 @@ inline double ms_since(SchedulerClock::time_point start) {
 struct Scheduler::Job {
     std::uint64_t id = 0;
     TableKey key{};
-    SliceSpec slice;
-    std::shared_ptr<const scene::Scene> scene;  // null for recovered jobs until they run
+    bounds::TablePlan plan;  // plan.key == key
+    // The plan's meshes (load_plan_meshes); null for recovered jobs until they run.
+    std::shared_ptr<const std::vector<geometry::Mesh>> meshes;
     JobPhase phase = JobPhase::queued;
     std::atomic<std::uint64_t> done{0};
     std::uint64_t total = 0;

@@ -51,10 +51,10 @@ Result<std::vector<scene::MeshHash>> CacheCore::missing_meshes(
     return m_store.missing_meshes(hashes);
 }
 
-Result<RequestOutcome> CacheCore::request_table(const jobs::SliceSpec& slice,
+Result<RequestOutcome> CacheCore::request_table(bounds::TablePlan plan,
                                                 std::optional<TableKey> expected_key) {
-    CAUSTICS_TRY(jobs::validate_slice(slice));
-    const std::vector<scene::MeshHash> hashes = jobs::slice_mesh_hashes(slice);
+    CAUSTICS_TRY(bounds::validate_plan(plan));
+    const std::vector<scene::MeshHash> hashes = bounds::mesh_hashes_of(plan);
     CAUSTICS_TRY_ASSIGN(const std::vector<scene::MeshHash> missing,
                         m_store.missing_meshes(hashes));
     if (!missing.empty()) {
@@ -63,11 +63,11 @@ Result<RequestOutcome> CacheCore::request_table(const jobs::SliceSpec& slice,
             list += (list.empty() ? "" : ", ") + h.to_hex();
         return fail(ErrorCode::not_found, "meshes not on the server (upload them): " + list);
     }
-    CAUSTICS_TRY_ASSIGN(scene::Scene scene, jobs::load_slice_scene(m_store, slice));
-    const bounds::TableSpec spec = jobs::table_spec_of(slice);
+    CAUSTICS_TRY_ASSIGN(std::vector<geometry::Mesh> meshes, jobs::load_plan_meshes(m_store, plan));
+    plan.key = bounds::table_key(plan);
     RequestOutcome out;
-    out.key = bounds::table_key(scene, spec, slice.params);
-    out.key_description = bounds::describe_table_key(scene, spec, slice.params);
+    out.key = plan.key;
+    out.key_description = bounds::describe_table_key(plan);
     if (expected_key && *expected_key != out.key)
         return fail(ErrorCode::invalid_argument,
                     "table key mismatch: the client expects " + store::key_to_hex(*expected_key) +
@@ -81,8 +81,8 @@ Result<RequestOutcome> CacheCore::request_table(const jobs::SliceSpec& slice,
         return out;
     }
     CAUSTICS_TRY_ASSIGN(const jobs::Submission sub,
-                        m_scheduler.submit(out.key, slice,
-                                           std::make_shared<const scene::Scene>(std::move(scene))));
+                        m_scheduler.submit(plan, std::make_shared<const std::vector<geometry::Mesh>>(
+                                                     std::move(meshes))));
     using K = jobs::Submission::Kind;
     switch (sub.kind) {
     case K::complete:  // finished between the lookup and the submission
@@ -145,7 +145,7 @@ Result<std::optional<Payload>> CacheCore::open_table(const TableKey& key, store:
             lock.unlock();
             const auto touched = m_store.touch_table(key);
             if (!touched)  // the payload is good either way; it only looks older
-                log::warn("table " + jobs::short_key(key) + ": " + touched.error().message);
+                log::warn("table " + table::short_key(key) + ": " + touched.error().message);
             if (!touched || *touched)
                 return std::optional<Payload>(std::move(cached));
             lock.lock();  // the row is gone (evicted by another process): a miss

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "common/util/result.h"
-#include "server/jobs/plan_json.h"
+#include "common/bounds/table_plan.h"
 #include "server/jobs/scheduler.h"
 #include "server/service/table_summary.h"
 #include "server/store/store.h"
@@ -104,12 +104,13 @@ class CacheCore {
     // Returns the hashes of `hashes` that are not stored, in order.
     Result<std::vector<scene::MeshHash>> missing_meshes(std::span<const scene::MeshHash> h);
 
-    // Rebuilds the slice's scene, derives its key and either finds the table (a hit,
-    // verified: a corrupt blob is counted, deleted and becomes a miss) or submits a job
-    // (a miss). Fails invalid_argument for a bad slice or mesh, or when `expected_key` is
+    // Derives the plan's key (bounds::table_key, set in the plan), loads its meshes and
+    // either finds the table (a hit, verified: a corrupt blob is counted, deleted and
+    // becomes a miss) or submits a job (a miss). Fails invalid_argument for a bad plan
+    // (bounds::validate_plan) or mesh, or when `expected_key` is
     // given and differs from the derived key (nothing is counted or submitted then), and
     // not_found for a mesh the server lacks.
-    Result<RequestOutcome> request_table(const jobs::SliceSpec& slice,
+    Result<RequestOutcome> request_table(bounds::TablePlan plan,
                                          std::optional<TableKey> expected_key = std::nullopt);
 
     // Returns the state of `key` (reads only rows, not payloads).

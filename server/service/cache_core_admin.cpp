@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include "common/util/log.h"
-#include "server/jobs/plan_meshes.h"
 #include "server/service/cache_core.h"
 
 namespace caustics::service {
@@ -81,7 +80,7 @@ Result<std::vector<std::pair<store::VerifyResult, bool>>> CacheCore::verify(
         CAUSTICS_TRY_ASSIGN(store::VerifyResult r, m_store.verify_table(k));
         bool evicted = false;
         if (r.status != store::VerifyStatus::ok && r.status != store::VerifyStatus::missing) {
-            log::warn(fmt::format("table {} failed verification: {}", jobs::short_key(k),
+            log::warn(fmt::format("table {} failed verification: {}", table::short_key(k),
                                   r.message));
             if (evict_corrupt) {
                 CAUSTICS_TRY_ASSIGN(evicted, m_store.evict_table(k));

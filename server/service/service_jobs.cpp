@@ -5,8 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "common/table/key_text.h"
 #include "common/table/table.h"
-#include "server/jobs/plan_meshes.h"
 #include "server/service/cache_service.h"
 #include "server/service/convert.h"
 #include "server/service/status.h"
@@ -83,7 +83,8 @@ Status CacheServiceImpl::UploadMesh(grpc::ServerContext* context,
         const auto stored = m_core.put_mesh(*hash, bytes);
         if (!stored)
             return to_status(stored.error());
-        log::info(fmt::format("mesh {} {} ({} triangles, {} bytes)", hash->to_hex().substr(0, 8),
+        log::info(fmt::format("mesh {} {} ({} triangles, {} bytes)",
+                              hash->to_hex().substr(0, table::k_log_key_digits),
                               *stored ? "stored" : "already present", triangles, total));
         response->set_already_present(!*stored);
         response->set_bytes_received(bytes.size());
@@ -126,9 +127,9 @@ Status CacheServiceImpl::RequestPrecompute(grpc::ServerContext* context,
             return s;
         if (!request->has_spec())
             return Status(StatusCode::INVALID_ARGUMENT, "RequestPrecompute: spec not set");
-        const auto slice = slice_from_proto(request->spec());
-        if (!slice)
-            return to_status(slice.error());
+        auto plan = codec::plan_from_proto(request->spec());
+        if (!plan)
+            return to_status(plan.error());
         std::optional<table::TableKey> expected;
         if (!request->expected_table_key().empty()) {
             auto k = key_from_bytes(request->expected_table_key(), "expected_table_key");
@@ -136,7 +137,7 @@ Status CacheServiceImpl::RequestPrecompute(grpc::ServerContext* context,
                 return to_status(k.error());
             expected = *k;
         }
-        const auto out = m_core.request_table(*slice, expected);
+        const auto out = m_core.request_table(std::move(*plan), expected);
         if (!out)
             return to_status(out.error());
         using K = RequestOutcome::Kind;
@@ -152,7 +153,7 @@ Status CacheServiceImpl::RequestPrecompute(grpc::ServerContext* context,
         response->set_coalesced(out->coalesced);
         response->set_table_format_version(table::k_table_format_version);
         response->set_key_description(out->key_description);
-        log::debug(fmt::format("request table {}: {}", jobs::short_key(out->key),
+        log::debug(fmt::format("request table {}: {}", table::short_key(out->key),
                                out->kind == K::complete ? "hit" : "miss"));
         return Status::OK;
     });

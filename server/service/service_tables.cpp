@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 
-#include "server/jobs/plan_meshes.h"
 #include "server/service/cache_service.h"
 #include "server/service/convert.h"
 #include "server/service/status.h"
@@ -106,7 +105,7 @@ Status CacheServiceImpl::StreamTable(grpc::ServerContext* context,
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
         log::info(fmt::format("table {} {} ({} bands from {}, {} bytes, {:.1f} ms{})",
-                              jobs::short_key(*key), inspect ? "read for inspection" : "served",
+                              table::short_key(*key), inspect ? "read for inspection" : "served",
                               band - request->first_band(), request->first_band(), sent, ms,
                               whole ? "" : ", cut short"));
         if (!whole)

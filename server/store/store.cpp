@@ -6,25 +6,6 @@
 
 namespace caustics::store {
 
-std::string key_to_hex(const TableKey& key) {
-    static constexpr char k_digits[] = "0123456789abcdef";
-    std::string s;
-    s.reserve(2 * key.size());
-    for (std::uint8_t b : key) {
-        s.push_back(k_digits[b >> 4]);
-        s.push_back(k_digits[b & 15]);
-    }
-    return s;
-}
-
-std::optional<TableKey> key_from_hex(std::string_view hex) {
-    // Same spelling as mesh hashes: 32 hex digits.
-    const auto hash = MeshHash::from_hex(hex);
-    if (!hash)
-        return std::nullopt;
-    return hash->bytes;
-}
-
 Result<std::uint64_t> canonical_mesh_triangles(std::span<const std::uint8_t> bytes) {
     // mesh_hash_input := tag NUL count:u64 (18 x f64)[count]  (common/scene/mesh_hash.h)
     constexpr std::size_t k_tag = scene::k_mesh_hash_tag.size() + 1;  // with the NUL

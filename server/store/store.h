@@ -25,6 +25,7 @@
 
 #include "common/scene/effects.h"
 #include "common/scene/mesh_hash.h"
+#include "common/table/key_text.h"
 #include "common/table/table.h"
 #include "common/util/result.h"
 #include "server/store/statistic.h"
@@ -34,10 +35,9 @@ namespace caustics::store {
 using scene::MeshHash;
 using table::TableKey;
 
-// Returns 32 lowercase hex digits of `key`.
-std::string key_to_hex(const TableKey& key);
-// Returns the key spelled by 32 hex digits (either case), or nullopt if malformed.
-std::optional<TableKey> key_from_hex(std::string_view hex);
+// The one key spelling (common/table/key_text.h), under the names the store's callers use.
+using table::key_from_hex;
+using table::key_to_hex;
 
 // Returns the triangle count of canonical mesh bytes (common/scene/mesh_hash.h grammar),
 // or invalid_argument when the tag, count or total size does not match the grammar.

@@ -26,6 +26,7 @@
 #include "client/net/table_fetch.h"
 #include "client/net/table_spec.h"
 #include "common/scene/scene.h"
+#include "common/table/key_text.h"
 #include "common/table/table_io.h"
 
 namespace {
@@ -183,7 +184,7 @@ int run(const Options& options) {
                 }
                 if (got->entry_count() != reference[t].entry_count() ||
                     got->header().key != reference[t].header().key) {
-                    errors[k] = "table " + net::short_key(requests.tables[t].key) + " differs";
+                    errors[k] = "table " + table::short_key(requests.tables[t].key) + " differs";
                     return;
                 }
             }

@@ -18,8 +18,8 @@ add_executable(server_integration_test
   server_load_test.cpp
   server_progress_test.cpp
   server_restart_test.cpp)
-target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_warnings
-  GTest::gtest_main)
+target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_net
+  caustics_warnings GTest::gtest_main)
 target_compile_definitions(server_integration_test PRIVATE
   CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}"
   CAUSTICS_SERVER_BINARY="$<TARGET_FILE:caustics-server>")

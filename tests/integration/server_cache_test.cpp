@@ -8,6 +8,7 @@
 #include <barrier>
 #include <thread>
 
+#include "common/bounds/table_key.h"
 #include "common/table/table_io.h"
 #include "server/service/convert.h"
 #include "tests/integration/server_harness.h"

@@ -16,7 +16,9 @@
 
 #include "common/bounds/table_compute.h"
 #include "common/bounds/table_key.h"
+#include "client/net/table_spec.h"
 #include "common/scene/mesh_hash.h"
+#include "proto/codec/plan_codec.h"
 #include "server/service/convert.h"
 #include "tests/support/test_scene.h"
 
@@ -54,14 +56,17 @@ scene::Scene load_scene_json(const std::string& json) {
     return caustics::testing::parse_test_scene(json, "test_scene.json");
 }
 
-jobs::SliceSpec slice_of(const scene::Scene& scene, scene::Chain chain) {
-    return jobs::slice_of_scene(scene, bounds::TableSpec{chain, 0, 0},
-                                bounds::bound_params_of(scene));
+bounds::TablePlan plan_of(const scene::Scene& scene, scene::Chain chain) {
+    for (const bounds::TablePlan& plan : net::scene_requests(scene).tables)
+        if (plan.chain == chain && plan.light_index == 0 && plan.receiver.index == 0)
+            return plan;
+    throw std::runtime_error("the scene has no " + std::string(scene::chain_name(chain)) +
+                             " table for light 0, receiver 0");
 }
 
 v1::PrecomputeSpec spec_of(const scene::Scene& scene, scene::Chain chain) {
     v1::PrecomputeSpec spec;
-    service::slice_to_proto(slice_of(scene, chain), &spec);
+    codec::plan_to_proto(plan_of(scene, chain), &spec);
     return spec;
 }
 
@@ -196,16 +201,16 @@ grpc::Status upload_mesh(Stub& stub, const geometry::Mesh& mesh, std::size_t chu
 }
 
 int upload_missing(Stub& stub, const scene::Scene& scene, scene::Chain chain) {
-    const jobs::SliceSpec slice = slice_of(scene, chain);
+    const bounds::TablePlan plan = plan_of(scene, chain);
     v1::HasMeshesRequest req;
-    for (const auto& o : slice.objects)
+    for (const auto& o : plan.objects)
         req.add_mesh_hashes(service::mesh_hash_bytes(o.mesh_hash));
     v1::HasMeshesResponse resp;
     auto ctx = context();
     const grpc::Status s = stub.HasMeshes(ctx.get(), req, &resp);
     EXPECT_TRUE(s.ok()) << s.error_message();
     int uploaded = 0;
-    for (const auto& o : slice.objects) {
+    for (const auto& o : plan.objects) {
         const std::string h = service::mesh_hash_bytes(o.mesh_hash);
         if (std::find(resp.missing().begin(), resp.missing().end(), h) == resp.missing().end())
             continue;

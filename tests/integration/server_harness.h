@@ -16,9 +16,9 @@
 #include <grpcpp/grpcpp.h>
 
 #include "caustics/v1/cache_service.grpc.pb.h"
+#include "common/bounds/table_plan.h"
 #include "common/scene/scene.h"
 #include "common/table/table.h"
-#include "server/jobs/plan_json.h"
 #include "server/service/cache_core.h"
 #include "server/service/service_host.h"
 #include "server/store/sqlite_store.h"
@@ -45,10 +45,11 @@ std::string mirror_scene_json(const std::string& mesh, int res, double min_box);
 // Returns the parsed scene (meshes resolve against CAUSTICS_TEST_MESHES); asserts.
 scene::Scene load_scene_json(const std::string& json);
 
-// Returns the slice of the (chain, light 0, receiver 0) table of `scene` with its own
-// bounding parameters, as a worker would send it.
-jobs::SliceSpec slice_of(const scene::Scene& scene, scene::Chain chain);
-// Returns the same as a caustics.v1.PrecomputeSpec.
+// Returns the plan of the (chain, light 0, receiver 0) table of `scene` as the worker
+// makes it (net::scene_requests); throws when the scene has no such table.
+bounds::TablePlan plan_of(const scene::Scene& scene, scene::Chain chain);
+// Returns the same as a caustics.v1.PrecomputeSpec, encoded as the worker encodes it
+// (proto/codec, CacheClient::request_precompute's encoder).
 v1::PrecomputeSpec spec_of(const scene::Scene& scene, scene::Chain chain);
 // Returns bounds::compute_table on the full scene in this process (the reference).
 table::Table local_table(const scene::Scene& scene, scene::Chain chain);

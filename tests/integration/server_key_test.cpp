@@ -1,17 +1,24 @@
 // SPDX-License-Identifier: Apache-2.0
 // The key the server derives from a PrecomputeSpec equals the key a worker derives from
-// its full scene (bounds::table_key on both): for every shared mesh, with transforms,
-// several lights, receivers and specular objects, through the proto and JSON forms. On
-// the rebuilt scene compute_table gives the same bytes as on the full one.
+// its full scene (bounds::table_key of the same TablePlan on both): for every shared
+// mesh, with transforms, several lights, receivers and specular objects, through the
+// proto and JSON forms. With the decoded meshes compute_table gives the same bytes as on
+// the full scene. End to end, the worker's own client (net::CacheClient, which encodes
+// with the worker's plan and codec) gets its own key back from a real server.
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <set>
 #include <sstream>
 
+#include "client/net/cache_client.h"
+#include "client/net/table_spec.h"
 #include "common/bounds/table_compute.h"
 #include "common/table/table_io.h"
+#include "proto/codec/plan_codec.h"
 #include "server/jobs/mesh_codec.h"
-#include "server/service/convert.h"
+#include "server/jobs/plan_json.h"
+#include "server/jobs/plan_meshes.h"
 #include "tests/integration/server_harness.h"
 
 namespace caustics::testing {
@@ -45,20 +52,22 @@ std::string multi_scene_json(const std::string& mesh_a, const std::string& mesh_
     return s.str();
 }
 
-// Returns the key the server derives: slice -> proto -> slice -> canonical mesh bytes ->
-// decoded meshes -> rebuilt scene -> bounds::table_key.
-table::TableKey server_key(const scene::Scene& sc, const bounds::TableSpec& spec,
-                           scene::Scene* rebuilt_out = nullptr) {
+// Returns the plan the server derives: worker plan -> proto -> wire -> plan -> job-row
+// JSON -> plan (key recomputed), with the meshes decoded from their canonical bytes in
+// `meshes_out` when given.
+bounds::TablePlan server_plan(const scene::Scene& sc, const bounds::TableSpec& spec,
+                              std::vector<geometry::Mesh>* meshes_out = nullptr) {
+    const bounds::TablePlan worker = bounds::plan_table(sc, spec, bounds::bound_params_of(sc));
     v1::PrecomputeSpec proto;
-    service::slice_to_proto(jobs::slice_of_scene(sc, spec, bounds::bound_params_of(sc)), &proto);
+    codec::plan_to_proto(worker, &proto);
     std::string wire;
     EXPECT_TRUE(proto.SerializeToString(&wire));
     v1::PrecomputeSpec received;
     EXPECT_TRUE(received.ParseFromString(wire));
-    auto slice = service::slice_from_proto(received);
-    EXPECT_TRUE(slice.has_value()) << slice.error().message;
-    // The job row's JSON form must describe the same slice.
-    auto again = jobs::slice_from_json(jobs::slice_to_json(*slice));
+    auto plan = codec::plan_from_proto(received);
+    EXPECT_TRUE(plan.has_value()) << plan.error().message;
+    // The job row's JSON form must describe the same plan.
+    auto again = jobs::plan_from_json(jobs::plan_to_json(*plan));
     EXPECT_TRUE(again.has_value()) << again.error().message;
     std::vector<geometry::Mesh> meshes;
     for (const auto& o : again->objects) {
@@ -67,17 +76,13 @@ table::TableKey server_key(const scene::Scene& sc, const bounds::TableSpec& spec
         EXPECT_EQ(scene::hash_mesh(*m), o.mesh_hash);
         meshes.push_back(std::move(*m));
     }
-    auto rebuilt = jobs::build_scene(*again, std::move(meshes));
-    EXPECT_TRUE(rebuilt.has_value()) << rebuilt.error().message;
-    EXPECT_EQ(bounds::describe_table_key(*rebuilt, spec, again->params),
-              bounds::describe_table_key(sc, spec, bounds::bound_params_of(sc)));
-    const table::TableKey key = bounds::table_key(*rebuilt, spec, again->params);
-    if (rebuilt_out)
-        *rebuilt_out = std::move(*rebuilt);
-    return key;
+    EXPECT_EQ(bounds::describe_table_key(*again), bounds::describe_table_key(worker));
+    if (meshes_out)
+        *meshes_out = std::move(meshes);
+    return *again;
 }
 
-TEST(ServerKey, RebuiltSceneGivesTheWorkersKeyForEverySharedMesh) {
+TEST(ServerKey, DecodedPlanGivesTheWorkersKeyForEverySharedMesh) {
     std::vector<std::string> meshes;
     for (const auto& e : std::filesystem::directory_iterator(CAUSTICS_TEST_MESHES))
         if (e.path().extension() == ".obj")
@@ -95,7 +100,7 @@ TEST(ServerKey, RebuiltSceneGivesTheWorkersKeyForEverySharedMesh) {
                     const bounds::TableSpec spec{chain, l, r};
                     const table::TableKey worker =
                         bounds::table_key(sc, spec, bounds::bound_params_of(sc));
-                    EXPECT_EQ(server_key(sc, spec), worker)
+                    EXPECT_EQ(server_plan(sc, spec).key, worker)
                         << meshes[k] << " " << scene::chain_name(chain) << " light " << l
                         << " receiver " << r;
                     distinct.insert(worker);
@@ -106,20 +111,46 @@ TEST(ServerKey, RebuiltSceneGivesTheWorkersKeyForEverySharedMesh) {
     EXPECT_EQ(distinct.size(), static_cast<std::size_t>(checked));  // nothing collides
 }
 
-TEST(ServerKey, RebuiltSceneComputesTheSameTable) {
+TEST(ServerKey, DecodedPlanAndMeshesComputeTheSameTable) {
     const scene::Scene sc = load_scene_json(multi_scene_json("plane_low.obj", "ball80.obj"));
     bounds::ComputeOptions options;
     options.progress = false;
     for (Chain chain : {Chain::R, Chain::T}) {
         const bounds::TableSpec spec{chain, 1, 1};
-        scene::Scene rebuilt;
-        server_key(sc, spec, &rebuilt);
+        std::vector<geometry::Mesh> meshes;
+        const bounds::TablePlan plan = server_plan(sc, spec, &meshes);
         const auto params = bounds::bound_params_of(sc);
         const table::Table full = bounds::compute_table(sc, spec, params, options, nullptr);
-        const table::Table slice = bounds::compute_table(rebuilt, spec, params, options, nullptr);
+        const table::Table server =
+            bounds::compute_table(plan, jobs::mesh_pointers(meshes), options, nullptr);
         EXPECT_GT(full.entry_count(), 0u) << scene::chain_name(chain);
-        EXPECT_EQ(table::serialize(slice), table::serialize(full)) << scene::chain_name(chain);
+        EXPECT_EQ(table::serialize(server), table::serialize(full)) << scene::chain_name(chain);
     }
+}
+
+// The worker's client encodes every table of the scene (net::scene_requests, then
+// CacheClient::request_precompute with the expected key); a real server on 127.0.0.1
+// derives the same key (else it refuses the request, and the client checks the key it
+// gets back).
+TEST(ServerKey, WorkerClientRequestsGetTheWorkersKeys) {
+    TempDir dir;
+    InProcessServer server(dir.path() / "cache.db");
+    const scene::Scene sc = load_scene_json(multi_scene_json("plane_low.obj", "ball80.obj"));
+    const net::SceneRequests requests = net::scene_requests(sc);
+    ASSERT_EQ(requests.tables.size(), 8u);
+    auto client = net::CacheClient::connect("127.0.0.1:" + std::to_string(server.port()));
+    for (const net::MeshToSend& m : requests.meshes)
+        ASSERT_TRUE(client->upload_mesh(m.hash, *m.mesh).has_value());
+    std::set<table::TableKey> keys;
+    for (const bounds::TablePlan& plan : requests.tables) {
+        auto ticket = client->request_precompute(plan);
+        ASSERT_TRUE(ticket.has_value()) << ticket.error().message;
+        EXPECT_EQ(ticket->key, plan.key);
+        EXPECT_EQ(ticket->key, bounds::table_key(sc, bounds::spec_of(plan),
+                                                 bounds::bound_params_of(sc)));
+        keys.insert(ticket->key);
+    }
+    EXPECT_EQ(keys.size(), requests.tables.size());
 }
 
 TEST(ServerKey, DecodedMeshRoundTripsAndRejectsBadBytes) {

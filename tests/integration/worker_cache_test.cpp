@@ -117,10 +117,10 @@ TEST_F(WorkerCache, FetchedTablesEqualInProcessComputationBitForBit) {
         options.progress = false;
         for (std::size_t k = 0; k < requests.tables.size(); ++k) {
             const table::Table local = bounds::compute_table(
-                sc, requests.tables[k].spec, bounds::bound_params_of(sc), options, nullptr);
+                sc, bounds::spec_of(requests.tables[k]), bounds::bound_params_of(sc), options, nullptr);
             EXPECT_GT(local.entry_count(), 0u);
             EXPECT_EQ(table::serialize((*tables)[k]), table::serialize(local))
-                << scene::chain_name(requests.tables[k].spec.chain) << " table " << k;
+                << scene::chain_name(requests.tables[k].chain) << " table " << k;
         }
     }
     EXPECT_EQ(stats().computed, 4u);

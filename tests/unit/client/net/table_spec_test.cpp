@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // scene_requests against the bounder's own key and object list, mesh deduplication by
-// content hash, the PrecomputeSpec wire form, and the default cache DB location.
+// content hash, the PrecomputeSpec wire form (the codec the server decodes with: round
+// trip, every bound parameter in the message), and the default cache DB location.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -9,9 +10,10 @@
 #include <string_view>
 
 #include "client/net/embedded.h"
-#include "client/net/proto_convert.h"
 #include "client/net/table_spec.h"
 #include "common/bounds/table_key.h"
+#include "common/table/key_text.h"
+#include "proto/codec/plan_codec.h"
 #include "common/scene/mesh_hash.h"
 #include "common/scene/scene.h"
 #include "tests/support/test_scene.h"
@@ -66,26 +68,30 @@ TEST(SceneRequests, KeysAndObjectsMatchTheBounder) {
     for (scene::Chain chain : {scene::Chain::R, scene::Chain::T})
         for (int l = 0; l < 2; ++l)
             for (int r = 0; r < 2; ++r, ++k) {
-                const TableRequest& t = requests.tables[k];
+                const bounds::TablePlan& t = requests.tables[k];
                 const bounds::TableSpec spec{chain, l, r};
-                EXPECT_EQ(t.spec.chain, chain);
-                EXPECT_EQ(t.spec.light, l);
-                EXPECT_EQ(t.spec.receiver, r);
+                EXPECT_EQ(t.chain, chain);
+                EXPECT_EQ(t.light_index, static_cast<std::uint32_t>(l));
+                EXPECT_EQ(t.receiver.index, static_cast<std::uint32_t>(r));
                 EXPECT_EQ(t.key, bounds::table_key(sc, spec, params));
+                EXPECT_EQ(t.key, bounds::table_key(t));
                 EXPECT_EQ(t.grid_resolution, 32);
                 EXPECT_EQ(t.params.alpha, 3.0);
                 EXPECT_EQ(t.params.tolerance, 0.25);
                 EXPECT_EQ(t.light_position, sc.lights[static_cast<std::size_t>(l)].position);
-                EXPECT_EQ(t.receiver.edge_u,
+                EXPECT_EQ(t.receiver.quad.edge_u,
                           sc.receivers[static_cast<std::size_t>(r)].quad.edge_u);
                 const std::vector<int> objects = bounds::specular_objects_for(sc, chain);
                 ASSERT_EQ(t.objects.size(), objects.size());
                 for (std::size_t o = 0; o < objects.size(); ++o) {
                     const auto id = static_cast<std::size_t>(objects[o]);
-                    EXPECT_EQ(t.objects[o].object, objects[o]);
+                    EXPECT_EQ(t.objects[o].object_id, static_cast<std::uint32_t>(objects[o]));
                     EXPECT_EQ(t.objects[o].mesh_hash, scene::hash_mesh(sc.mesh_of(id)));
                     EXPECT_EQ(t.objects[o].triangle_count, sc.mesh_of(id).triangle_count());
-                    EXPECT_EQ(requests.meshes[t.objects[o].mesh].hash, t.objects[o].mesh_hash);
+                    const MeshToSend& sent =
+                        requests.meshes[requests.mesh_index(t.objects[o].mesh_hash)];
+                    EXPECT_EQ(sent.hash, t.objects[o].mesh_hash);
+                    EXPECT_EQ(scene::hash_mesh(*sent.mesh), t.objects[o].mesh_hash);
                 }
             }
     // Keys differ between tables (lights, receivers and chains all enter the key).
@@ -94,7 +100,7 @@ TEST(SceneRequests, KeysAndObjectsMatchTheBounder) {
             EXPECT_NE(requests.tables[a].key, requests.tables[b].key) << a << " " << b;
     // Objects 0 and 2 share one mesh: two distinct meshes to send.
     ASSERT_EQ(requests.meshes.size(), 2u);
-    EXPECT_EQ(requests.tables[0].objects[0].mesh, requests.tables[0].objects[1].mesh);
+    EXPECT_EQ(requests.tables[0].objects[0].mesh_hash, requests.tables[0].objects[1].mesh_hash);
     EXPECT_EQ(requests.meshes[0].canonical_bytes,
               scene::canonical_mesh_bytes(sc.mesh_of(0)).size());
     EXPECT_EQ(requests.meshes[0].mesh, &sc.mesh_of(0));
@@ -131,9 +137,9 @@ TEST(SceneRequests, NoSpecularObjectMeansNoTable) {
 TEST(ProtoConvert, PrecomputeSpecCarriesEveryField) {
     const scene::Scene sc = load(k_scene);
     const SceneRequests requests = scene_requests(sc);
-    const TableRequest& t = requests.tables[7];  // T, light 1, receiver 1
+    const bounds::TablePlan& t = requests.tables[7];  // T, light 1, receiver 1
     v1::PrecomputeSpec spec;
-    to_proto(t, &spec);
+    codec::plan_to_proto(t, &spec);
     EXPECT_EQ(spec.chain(), v1::CHAIN_T);
     EXPECT_EQ(spec.light_index(), 1u);
     EXPECT_EQ(spec.light_position().x(), -1.0);
@@ -145,7 +151,8 @@ TEST(ProtoConvert, PrecomputeSpecCarriesEveryField) {
     EXPECT_EQ(spec.objects(0).object_id(), 1u);
     EXPECT_TRUE(spec.objects(0).two_sided());
     EXPECT_EQ(spec.objects(0).material().dielectric().ior(), 1.45);
-    EXPECT_EQ(hash_from_bytes(spec.objects(0).mesh_hash()), t.objects[0].mesh_hash);
+    EXPECT_EQ(codec::mesh_hash_from_bytes(spec.objects(0).mesh_hash(), "h").value(),
+              t.objects[0].mesh_hash);
     EXPECT_EQ(spec.grid_resolution(), 32u);
     EXPECT_EQ(spec.params().alpha(), 3.0);
     EXPECT_EQ(spec.params().sigma(), 1e-3);
@@ -156,7 +163,7 @@ TEST(ProtoConvert, PrecomputeSpecCarriesEveryField) {
     EXPECT_EQ(spec.params().max_nodes_per_triangle(), t.params.max_nodes_per_triangle);
 
     v1::PrecomputeSpec r;
-    to_proto(requests.tables[0], &r);
+    codec::plan_to_proto(requests.tables[0], &r);
     EXPECT_EQ(r.chain(), v1::CHAIN_R);
     ASSERT_EQ(r.objects_size(), 2);
     EXPECT_EQ(r.objects(1).object_id(), 2u);
@@ -164,20 +171,68 @@ TEST(ProtoConvert, PrecomputeSpecCarriesEveryField) {
     EXPECT_EQ(r.objects(0).material().conductor().eta().z(), 0.2);
 }
 
+// The server decodes what the worker encodes into the same plan and key (the wire form,
+// then the server's decoding, of every table of the scene).
+TEST(ProtoConvert, PlanRoundTripsThroughTheWire) {
+    const scene::Scene sc = load(k_scene);
+    const SceneRequests requests = scene_requests(sc);
+    for (const bounds::TablePlan& t : requests.tables) {
+        v1::PrecomputeSpec spec;
+        codec::plan_to_proto(t, &spec);
+        std::string wire;
+        ASSERT_TRUE(spec.SerializeToString(&wire));
+        v1::PrecomputeSpec received;
+        ASSERT_TRUE(received.ParseFromString(wire));
+        auto decoded = codec::plan_from_proto(received);
+        ASSERT_TRUE(decoded.has_value()) << decoded.error().message;
+        ASSERT_TRUE(bounds::validate_plan(*decoded).has_value());
+        EXPECT_EQ(bounds::describe_table_key(*decoded), bounds::describe_table_key(t));
+        EXPECT_EQ(bounds::table_key(*decoded), t.key);
+    }
+}
+
+// Every parameter of bounds::for_each_bound_param is a field of caustics.v1.BoundingParams
+// with its type, and the message has no other field: the codec needs no edit for a new
+// parameter, only the message does.
+TEST(ProtoConvert, BoundingParamsMessageMatchesTheParameterList) {
+    EXPECT_EQ(codec::params_proto_mismatches(), std::vector<std::string>{});
+    bounds::BoundParams p;
+    p.alpha = 3.25;
+    p.sigma = 2e-5;
+    p.min_box = 0.125;
+    p.tolerance = 0.75;
+    p.sign_split_min_area = 3e-6;
+    p.min_irradiance_floor = 1e-9;
+    p.max_nodes_per_triangle = 12345;
+    v1::BoundingParams message;
+    codec::params_to_proto(p, &message);
+    EXPECT_EQ(message.alpha(), 3.25);
+    EXPECT_EQ(message.min_irradiance_floor(), 1e-9);
+    EXPECT_EQ(message.max_nodes_per_triangle(), 12345);
+    const bounds::BoundParams back = codec::params_from_proto(message);
+    bounds::for_each_bound_param(back, [&](const bounds::BoundParamInfo& info, const auto& v) {
+        bounds::for_each_bound_param(p, [&](const bounds::BoundParamInfo& other, const auto& w) {
+            if (std::string_view(info.name) == other.name)
+                EXPECT_EQ(static_cast<double>(v), static_cast<double>(w)) << info.name;
+        });
+    });
+}
+
 TEST(ProtoConvert, KeyAndHashBytesRoundTrip) {
     table::TableKey key{};
     for (std::size_t k = 0; k < key.size(); ++k)
         key[k] = static_cast<std::uint8_t>(251 - 13 * k);
-    EXPECT_EQ(key_from_bytes(key_bytes(key)), key);
-    EXPECT_FALSE(key_from_bytes(std::string(15, 'x')).has_value());
-    EXPECT_FALSE(key_from_bytes(std::string(17, 'x')).has_value());
-    EXPECT_EQ(key_hex(key).size(), 32u);
-    EXPECT_EQ(key_hex(key).substr(0, 4), "fbee");
-    EXPECT_EQ(short_key(key), key_hex(key).substr(0, 12));
+    EXPECT_EQ(codec::key_from_bytes(codec::key_bytes(key), "k").value(), key);
+    EXPECT_FALSE(codec::key_from_bytes(std::string(15, 'x'), "k").has_value());
+    EXPECT_FALSE(codec::key_from_bytes(std::string(17, 'x'), "k").has_value());
+    EXPECT_EQ(table::key_to_hex(key).size(), 32u);
+    EXPECT_EQ(table::key_to_hex(key).substr(0, 4), "fbee");
+    EXPECT_EQ(table::short_key(key), table::key_to_hex(key).substr(0, 12));
+    EXPECT_EQ(table::key_from_hex(table::key_to_hex(key)), key);
     scene::MeshHash hash;
     hash.bytes = key;
-    EXPECT_EQ(hash_from_bytes(hash_bytes(hash)), hash);
-    EXPECT_FALSE(hash_from_bytes("").has_value());
+    EXPECT_EQ(codec::mesh_hash_from_bytes(codec::mesh_hash_bytes(hash), "h").value(), hash);
+    EXPECT_FALSE(codec::mesh_hash_from_bytes("", "h").has_value());
 }
 
 // Restores an environment variable at scope exit.

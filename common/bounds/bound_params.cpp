@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "common/bounds/bound_params.h"
+
+#include <cmath>
+#include <cstdio>
+#include <type_traits>
+
+namespace caustics::bounds {
+namespace {
+
+std::string number(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", v);
+    return text;
+}
+
+// Returns "must be ..." for the range of `info` (integers are always finite).
+std::string rule(const BoundParamInfo& info, bool integer) {
+    const std::string lo = (info.lo_open ? "> " : ">= ") + number(info.lo);
+    if (std::isfinite(info.hi))
+        return "must be in " + std::string(info.lo_open ? "(" : "[") + number(info.lo) + ", " +
+               number(info.hi) + "]";
+    return integer ? "must be " + lo : "must be finite and " + lo;
+}
+
+}  // namespace
+
+BoundParams bound_params_of(const scene::Scene& scene) {
+    BoundParams p;
+    for_each_bound_param(p, [&](const BoundParamInfo& info, auto& value) {
+        if constexpr (std::is_floating_point_v<std::remove_reference_t<decltype(value)>>)
+            if (info.scene_field)
+                value = scene.caustics.*info.scene_field;
+    });
+    return p;
+}
+
+Result<void> validate_bound_params(const BoundParams& p, const std::string& prefix) {
+    Result<void> out;
+    for_each_bound_param(p, [&](const BoundParamInfo& info, const auto& value) {
+        if (!out)
+            return;
+        constexpr bool integer = std::is_integral_v<std::remove_cvref_t<decltype(value)>>;
+        const double x = static_cast<double>(value);
+        const bool ok = std::isfinite(x) && (info.lo_open ? x > info.lo : x >= info.lo) &&
+                        x <= info.hi;
+        if (!ok)
+            out = fail(ErrorCode::invalid_argument, prefix + info.name + ": " + rule(info, integer));
+    });
+    return out;
+}
+
+}  // namespace caustics::bounds

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "common/bounds/table_plan.h"
+
+#include <cmath>
+#include <map>
+
+#include "common/bounds/table_key.h"
+
+namespace caustics::bounds {
+namespace {
+
+bool finite(const Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+tl::unexpected<Error> bad(const std::string& field, const std::string& what) {
+    return fail(ErrorCode::invalid_argument, "precompute spec: " + field + ": " + what);
+}
+
+Result<void> check_vec(const Vec3& v, const std::string& field) {
+    if (!finite(v))
+        return bad(field, "not finite");
+    return {};
+}
+
+Result<void> check_material(const PlanMaterial& m, scene::Chain chain,
+                            const std::string& field) {
+    if (chain == scene::Chain::R) {
+        if (m.type != scene::MaterialType::conductor)
+            return bad(field, "an R table needs conductor objects");
+        CAUSTICS_TRY(check_vec(m.eta, field + ".eta"));
+        CAUSTICS_TRY(check_vec(m.k, field + ".k"));
+        if (!(m.eta.x > 0 && m.eta.y > 0 && m.eta.z > 0))
+            return bad(field + ".eta", "must be > 0");
+        if (!(m.k.x >= 0 && m.k.y >= 0 && m.k.z >= 0))
+            return bad(field + ".k", "must be >= 0");
+    } else {
+        if (m.type != scene::MaterialType::dielectric)
+            return bad(field, "a T table needs dielectric objects");
+        if (!std::isfinite(m.ior) || !(m.ior > 0.0))
+            return bad(field + ".ior", "must be finite and > 0");
+    }
+    return {};
+}
+
+// Returns the plan of `spec` with the objects' hashes taken from `hash_of`.
+template <typename HashOf>
+TablePlan make_plan(const scene::Scene& scene, const TableSpec& spec, const BoundParams& params,
+                    const std::vector<int>& objects, HashOf&& hash_of) {
+    TablePlan p;
+    p.chain = spec.chain;
+    p.light_index = static_cast<std::uint32_t>(spec.light);
+    p.light_position = scene.lights[static_cast<std::size_t>(spec.light)].position;
+    const auto& r = scene.receivers[static_cast<std::size_t>(spec.receiver)];
+    p.receiver = PlanReceiver{static_cast<std::uint32_t>(spec.receiver), r.quad, r.two_sided};
+    for (int o : objects) {
+        const auto object = static_cast<std::size_t>(o);
+        const scene::Material& m = scene.material_of(object);
+        PlanObject po;
+        po.object_id = static_cast<std::uint32_t>(o);
+        po.mesh_hash = hash_of(o);
+        po.material = PlanMaterial{m.type, m.eta, m.k, m.ior};
+        po.two_sided = scene.objects[object].two_sided;
+        po.triangle_count = static_cast<std::uint32_t>(scene.mesh_of(object).triangle_count());
+        p.objects.push_back(po);
+    }
+    p.grid_resolution = scene.caustics.grid_resolution;
+    p.params = params;
+    p.key = table_key(p);
+    return p;
+}
+
+}  // namespace
+
+std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain) {
+    const auto wanted = chain == scene::Chain::R ? scene::MaterialType::conductor
+                                                 : scene::MaterialType::dielectric;
+    std::vector<int> out;
+    for (std::size_t o = 0; o < scene.objects.size(); ++o)
+        if (scene.material_of(o).type == wanted && !scene.objects[o].receiver)
+            out.push_back(static_cast<int>(o));
+    return out;
+}
+
+TablePlan plan_table(const scene::Scene& scene, const TableSpec& spec,
+                     const BoundParams& params) {
+    return make_plan(scene, spec, params, specular_objects_for(scene, spec.chain), [&](int o) {
+        return scene::hash_mesh(scene.mesh_of(static_cast<std::size_t>(o)));
+    });
+}
+
+ScenePlan plan_tables(const scene::Scene& scene) {
+    ScenePlan out;
+    const BoundParams params = bound_params_of(scene);
+    std::map<int, scene::MeshHash> hashes;  // object id -> hash, each computed once
+    const auto hash_of = [&](int o) {
+        auto it = hashes.find(o);
+        if (it == hashes.end())
+            it = hashes.emplace(o, scene::hash_mesh(scene.mesh_of(static_cast<std::size_t>(o))))
+                     .first;
+        return it->second;
+    };
+    for (scene::Chain chain : scene.effects.chains) {
+        if (table::is_two_bounce(chain)) {
+            out.skipped.push_back(std::string(scene::chain_name(chain)) +
+                                  ": two-bounce chains are not implemented yet; no table");
+            continue;
+        }
+        const std::vector<int> objects = specular_objects_for(scene, chain);
+        if (objects.empty())
+            continue;
+        for (std::size_t l = 0; l < scene.lights.size(); ++l)
+            for (std::size_t r = 0; r < scene.receivers.size(); ++r)
+                out.tables.push_back(make_plan(
+                    scene, TableSpec{chain, static_cast<int>(l), static_cast<int>(r)}, params,
+                    objects, hash_of));
+    }
+    return out;
+}
+
+TableSpec spec_of(const TablePlan& plan) {
+    return TableSpec{plan.chain, static_cast<int>(plan.light_index),
+                     static_cast<int>(plan.receiver.index)};
+}
+
+std::vector<scene::MeshHash> mesh_hashes_of(const TablePlan& plan) {
+    std::vector<scene::MeshHash> out;
+    out.reserve(plan.objects.size());
+    for (const PlanObject& o : plan.objects)
+        out.push_back(o.mesh_hash);
+    return out;
+}
+
+Result<void> validate_plan(const TablePlan& p) {
+    if (p.chain != scene::Chain::R && p.chain != scene::Chain::T)
+        return bad("chain", std::string(scene::chain_name(p.chain)) +
+                                ": two-bounce chains are not computed yet (R and T only)");
+    if (p.light_index > k_max_plan_index)
+        return bad("light_index", "above " + std::to_string(k_max_plan_index));
+    CAUSTICS_TRY(check_vec(p.light_position, "light_position"));
+    if (p.receiver.index > k_max_plan_index)
+        return bad("receiver.receiver_index", "above " + std::to_string(k_max_plan_index));
+    CAUSTICS_TRY(check_vec(p.receiver.quad.origin, "receiver.origin"));
+    CAUSTICS_TRY(check_vec(p.receiver.quad.edge_u, "receiver.edge_u"));
+    CAUSTICS_TRY(check_vec(p.receiver.quad.edge_v, "receiver.edge_v"));
+    if (p.receiver.quad.is_degenerate())
+        return bad("receiver", "zero-area quad (edge_u x edge_v vanishes)");
+    if (p.objects.empty())
+        return bad("objects", "no specular object");
+    for (std::size_t k = 0; k < p.objects.size(); ++k) {
+        const std::string field = "objects[" + std::to_string(k) + "]";
+        const PlanObject& o = p.objects[k];
+        if (o.object_id > k_max_plan_index)
+            return bad(field + ".object_id", "above " + std::to_string(k_max_plan_index));
+        if (k > 0 && o.object_id <= p.objects[k - 1].object_id)
+            return bad(field + ".object_id", "object ids must be strictly increasing");
+        CAUSTICS_TRY(check_material(o.material, p.chain, field + ".material"));
+    }
+    if (p.grid_resolution < 1 || p.grid_resolution > k_max_bounds_res)
+        return bad("grid_resolution", std::to_string(p.grid_resolution) + " is outside [1, " +
+                                          std::to_string(k_max_bounds_res) + "]");
+    return validate_bound_params(p.params, "precompute spec: params.");
+}
+
+}  // namespace caustics::bounds

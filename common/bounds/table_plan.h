@@ -1,0 +1,110 @@
+// SPDX-License-Identifier: Apache-2.0
+// TablePlan: which tables a scene needs and everything one of them depends on (chain,
+// light, receiver, specular objects with their mesh hashes and materials, grid
+// resolution, bounding parameters, cache key). The one place that decides this: the
+// bounder (compute_tables), the worker's requests (client/net), the light tracer's
+// covered chains (client/render) and the server (which receives a plan as a
+// caustics.v1.PrecomputeSpec, proto/codec) all use plan_tables / TablePlan.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "common/bounds/bound_params.h"
+#include "common/geometry/receiver.h"
+#include "common/scene/mesh_hash.h"
+#include "common/scene/scene.h"
+#include "common/table/table.h"
+#include "common/util/result.h"
+
+namespace caustics::bounds {
+
+// Largest object id, light index and receiver index a plan may name (checked on plans
+// that arrive from elsewhere).
+inline constexpr std::uint32_t k_max_plan_index = 65535;
+
+// What one table covers.
+struct TableSpec {
+    scene::Chain chain = scene::Chain::R;
+    int light = 0;     // index into Scene::lights
+    int receiver = 0;  // index into Scene::receivers
+};
+
+// A specular material: conductor (eta, k per channel) or dielectric (ior).
+struct PlanMaterial {
+    scene::MaterialType type = scene::MaterialType::conductor;
+    Vec3 eta{1.0};   // conductor (not a bound input; informative)
+    Vec3 k{0.0};     // conductor (not a bound input; informative)
+    Real ior = 1.5;  // dielectric
+};
+
+// One specular object of the chain: its id in the scene and its mesh by content hash.
+struct PlanObject {
+    std::uint32_t object_id = 0;
+    scene::MeshHash mesh_hash;  // scene::hash_mesh of its world-space mesh
+    PlanMaterial material;
+    bool two_sided = false;
+    // Triangles of its mesh where the mesh is at hand (the worker); 0 in a plan decoded
+    // from the wire (the server counts the stored mesh).
+    std::uint32_t triangle_count = 0;
+};
+
+struct PlanReceiver {
+    std::uint32_t index = 0;  // into the scene's Scene::receivers
+    geometry::Receiver quad;
+    bool two_sided = false;
+};
+
+struct TablePlan {
+    scene::Chain chain = scene::Chain::R;
+    std::uint32_t light_index = 0;  // into the scene's Scene::lights
+    Vec3 light_position{0.0};
+    PlanReceiver receiver;
+    std::vector<PlanObject> objects;  // strictly increasing object_id
+    int grid_resolution = 0;
+    BoundParams params;
+    // table_key(*this): set by plan_table / plan_tables, and by whoever decodes a plan
+    // (it is not part of the wire or JSON form).
+    table::TableKey key{};
+};
+
+// The tables a scene calls for.
+struct ScenePlan {
+    std::vector<TablePlan> tables;     // chain (scene.effects order), light, receiver
+    std::vector<std::string> skipped;  // chains called for that get no table, with reason
+};
+
+// Returns the object ids whose material is the specular kind of a one-bounce chain
+// (R: conductors, T: dielectrics), in object order.
+std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain);
+
+// Returns the plan of table `spec` of `scene` with bounding parameters `params` (the
+// objects specular_objects_for lists, hashed with scene::hash_mesh), key included.
+TablePlan plan_table(const scene::Scene& scene, const TableSpec& spec,
+                     const BoundParams& params);
+
+// Returns the plans of every table the scene calls for: each one-bounce chain (R, T) in
+// scene.effects that has specular objects, for every light and receiver, with
+// bound_params_of(scene); two-bounce chains are listed in `skipped` (not implemented
+// yet). Hashes each specular mesh once. Never fails.
+ScenePlan plan_tables(const scene::Scene& scene);
+
+// Returns the chain and indices of the plan.
+TableSpec spec_of(const TablePlan& plan);
+
+// Returns the mesh hashes of the plan's objects, in object order.
+std::vector<scene::MeshHash> mesh_hashes_of(const TablePlan& plan);
+
+// Returns success, or invalid_argument "precompute spec: <field>: ..." naming the first
+// bad field: chain not R or T; non-finite numbers; indices above k_max_plan_index;
+// object ids not strictly increasing; no object; a material that does not match the
+// chain (R: conductor, T: dielectric) or is out of range (eta > 0, k >= 0, ior > 0); a
+// degenerate receiver quad; grid resolution outside [1, k_max_bounds_res]; bounding
+// parameters outside their ranges (validate_bound_params).
+Result<void> validate_plan(const TablePlan& plan);
+
+// Dense per-thread splat grids cost 16 bytes per cell: 4096^2 cells = 256 MiB per thread.
+inline constexpr int k_max_bounds_res = 4096;
+
+}  // namespace caustics::bounds
