@@ -12,7 +12,7 @@
 #include "client/cli/cache_format.h"
 #include "client/cli/cache_server_meshes.h"
 #include "client/cli/cli_args.h"
-#include "server/config/token_file.h"
+#include "common/util/token_file.h"
 
 namespace {
 

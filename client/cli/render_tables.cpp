@@ -12,7 +12,7 @@
 #include "client/net/table_spec.h"
 #include "common/bounds/table_compute.h"
 #include "common/util/log.h"
-#include "server/config/token_file.h"
+#include "common/util/token_file.h"
 
 namespace caustics::cli {
 namespace {

@@ -7,7 +7,7 @@
 #include <functional>
 #include <map>
 
-#include "server/config/token_file.h"
+#include "common/util/token_file.h"
 
 namespace caustics::config {
 namespace {
