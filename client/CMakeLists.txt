@@ -26,10 +26,12 @@ target_compile_definitions(caustics-render PRIVATE CAUSTICS_VERSION="${PROJECT_V
 target_link_libraries(caustics-render PRIVATE caustics_net_embedded)
 
 # caustics-cache: the cache inspection CLI (CONTRACT.md). Offline (--db) it opens the
-# server's DB through caustics_store; --server talks caustics.v1 through client/net.
+# server's DB through the server's public API (server/api/offline_store.h, in
+# caustics_store); --server talks caustics.v1 through client/net. Its rows are its own
+# (cli/cache_model.h).
 add_executable(caustics-cache cli/cache_main.cpp cli/cache_commands.cpp cli/cache_admin.cpp
   cli/cache_db_backend.cpp cli/cache_server_backend.cpp cli/cache_server_meshes.cpp
-  cli/cache_format.cpp cli/cache_json.cpp)
+  cli/cache_format.cpp cli/cache_json.cpp cli/cache_model.cpp)
 target_link_libraries(caustics-cache PRIVATE caustics_cli_args caustics_store
   caustics_net_admin caustics_common nlohmann_json::nlohmann_json caustics_warnings)
 target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,7 @@ target_compile_definitions(caustics_server_lib PRIVATE CAUSTICS_VERSION="${PROJE
 add_subdirectory(jobs)
 add_subdirectory(service)
 add_subdirectory(config)
+add_subdirectory(api)
 
 add_executable(caustics-server main.cpp)
 target_link_libraries(caustics-server PRIVATE caustics_server_lib caustics_warnings fmt::fmt)

@@ -9,6 +9,7 @@
 #include "client/cli/cache_commands.h"
 #include "client/cli/cache_format.h"
 #include "client/cli/cache_json.h"
+#include "common/table/key_text.h"
 #include "common/table/table_csv.h"
 
 namespace caustics::cli {
@@ -18,7 +19,7 @@ std::string plural(std::size_t n, const char* one, const char* many) {
     return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
-std::string describe_row(const store::TableRecord& t, std::int64_t now) {
+std::string describe_row(const TableRow& t, std::int64_t now) {
     return std::string(scene::chain_name(t.chain)) + ", light " + std::to_string(t.light) +
            ", receiver " + std::to_string(t.receiver) + ", " + std::to_string(t.entries) +
            " entries, " + format_bytes(t.payload_bytes) + ", last access " +
@@ -73,15 +74,15 @@ int run_verify(CacheBackend& backend, const CacheCommand& command, std::ostream&
         auto result = backend.verify(key);
         if (!result)
             return report_error(err, result.error());
-        const bool ok = result->status == store::VerifyStatus::ok;
+        const bool ok = result->status == VerifyStatus::ok;
         bad += ok ? 0 : 1;
         if (command.json) {
             results.push_back(verify_json(*result));
         } else if (ok) {
-            out << "ok    " << store::key_to_hex(key) << '\n';
+            out << "ok    " << table::key_to_hex(key) << '\n';
         } else {
-            out << "BAD   " << store::key_to_hex(key) << "  "
-                << store::verify_status_name(result->status) << ": " << result->message
+            out << "BAD   " << table::key_to_hex(key) << "  "
+                << verify_status_name(result->status) << ": " << result->message
                 << '\n';
         }
     }
@@ -111,7 +112,7 @@ int run_evict(CacheBackend& backend, const CacheCommand& command, std::ostream& 
             return report_error(err, removed.error());
         if (!*removed || !found->row)
             return report_error(err, no_table_error(found->key));
-        out << verb << " table " << store::key_to_hex(found->key) << " ("
+        out << verb << " table " << table::key_to_hex(found->key) << " ("
             << describe_row(*found->row, now) << ")\n";
         return 0;
     }
@@ -132,7 +133,7 @@ int run_evict(CacheBackend& backend, const CacheCommand& command, std::ostream& 
         return 0;
     }
     for (const auto& t : evicted->tables)
-        out << verb << " table " << store::key_to_hex(t.key) << " (" << describe_row(t, now)
+        out << verb << " table " << table::key_to_hex(t.key) << " (" << describe_row(t, now)
             << ")\n";
     for (const auto& m : evicted->meshes)
         out << verb << " mesh " << m.hash.to_hex() << " (" << m.triangles << " triangles, "
@@ -153,13 +154,13 @@ int run_export(CacheBackend& backend, const CacheCommand& command, std::ostream&
         return report_error(err, table.error());
     if (!*table)
         return report_error(err, Error{ErrorCode::not_found,
-                                 "no usable table " + store::key_to_hex(*key) +
+                                 "no usable table " + table::key_to_hex(*key) +
                                      " (absent, or it failed its checks: see verify)"});
     auto written = write_csv_file(*command.csv, **table);
     if (!written)
         return report_error(err, written.error());
     out << "wrote " << (*table)->entry_count() << " entries of table "
-        << store::key_to_hex(*key) << " to " << *command.csv << '\n';
+        << table::key_to_hex(*key) << " to " << *command.csv << '\n';
     return 0;
 }
 

@@ -8,6 +8,7 @@
 
 #include "client/cli/cache_format.h"
 #include "client/cli/cache_json.h"
+#include "common/table/key_text.h"
 
 namespace caustics::cli {
 namespace {
@@ -34,8 +35,8 @@ std::string lower(std::string_view text) {
     return out;
 }
 
-void print_table_line(std::ostream& out, const store::TableRecord& t, std::int64_t now) {
-    out << "  " << store::key_to_hex(t.key) << "  " << padded(std::string(scene::chain_name(t.chain)), 5, false)
+void print_table_line(std::ostream& out, const TableRow& t, std::int64_t now) {
+    out << "  " << table::key_to_hex(t.key) << "  " << padded(std::string(scene::chain_name(t.chain)), 5, false)
         << padded(std::to_string(t.light), 6) << padded(std::to_string(t.receiver), 9)
         << padded(std::to_string(t.res), 6) << padded(std::to_string(t.entries), 11)
         << padded(format_bytes(t.payload_bytes), 11)
@@ -46,7 +47,7 @@ void print_table_line(std::ostream& out, const store::TableRecord& t, std::int64
 
 Result<table::TableKey> resolve_key(CacheBackend& backend, std::string_view text) {
     if (text.size() == 32) {
-        if (auto key = store::key_from_hex(text))
+        if (auto key = table::key_from_hex(text))
             return *key;
     }
     if (text.size() < 4 || text.size() > 32 || !is_hex(text))
@@ -60,7 +61,7 @@ Result<table::TableKey> resolve_key(CacheBackend& backend, std::string_view text
     CAUSTICS_TRY_ASSIGN(const auto rows, backend.list_tables());
     std::vector<table::TableKey> matches;
     for (const auto& row : rows)
-        if (store::key_to_hex(row.key).starts_with(prefix))
+        if (table::key_to_hex(row.key).starts_with(prefix))
             matches.push_back(row.key);
     if (matches.empty())
         return fail(ErrorCode::not_found, "no table with key " + prefix + "...");
@@ -79,7 +80,7 @@ Result<KeyedRow> find_keyed_row(CacheBackend& backend, std::string_view text) {
 }
 
 Error no_table_error(const table::TableKey& key) {
-    return Error{ErrorCode::not_found, "no table " + store::key_to_hex(key)};
+    return Error{ErrorCode::not_found, "no table " + table::key_to_hex(key)};
 }
 
 int report_error(std::ostream& err, const Error& error) {
@@ -97,9 +98,9 @@ int run_ls(CacheBackend& backend, const CacheCommand& command, std::ostream& out
         return report_error(err, meshes.error());
     const std::int64_t now = unix_now();
     // Group by mesh hash: a table of several meshes (two-bounce) appears under each.
-    std::map<scene::MeshHash, std::vector<const store::TableRecord*>> by_mesh;
-    std::vector<const store::TableRecord*> unhashed;
-    std::map<scene::MeshHash, const store::MeshRecord*> stored;
+    std::map<scene::MeshHash, std::vector<const TableRow*>> by_mesh;
+    std::vector<const TableRow*> unhashed;
+    std::map<scene::MeshHash, const MeshRow*> stored;
     for (const auto& m : *meshes) {
         stored[m.hash] = &m;
         by_mesh[m.hash];
@@ -166,7 +167,7 @@ int run_show(CacheBackend& backend, const CacheCommand& command, std::ostream& o
         return report_error(err, found.error());
     if (!found->row)
         return report_error(err, no_table_error(found->key));
-    const store::TableRecord& t = *found->row;
+    const TableRow& t = *found->row;
     const std::int64_t now = unix_now();
     if (command.json) {
         out << table_json(t, now).dump(2) << '\n';
@@ -175,7 +176,7 @@ int run_show(CacheBackend& backend, const CacheCommand& command, std::ostream& o
     auto field = [&](const char* name, const std::string& value) {
         out << padded(name, 16, false) << value << '\n';
     };
-    field("key", store::key_to_hex(t.key));
+    field("key", table::key_to_hex(t.key));
     field("chain", std::string(scene::chain_name(t.chain)));
     field("light", std::to_string(t.light));
     field("receiver", std::to_string(t.receiver));
@@ -210,19 +211,15 @@ int run_stats(CacheBackend& backend, const CacheCommand& command, std::ostream& 
     auto stats = backend.stats();
     if (!stats)
         return report_error(err, stats.error());
-    const store::StoreSummary& s = stats->summary;
+    const StoreTotals& s = stats->summary;
     if (command.json) {
         out << stats_json(*stats).dump(2) << '\n';
         return 0;
     }
     out << "Statistics (" << backend.describe() << "):\n";
-    for (const auto& info : store::statistic_infos()) {
-        if (info.retired)
-            continue;
-        out << "  " << padded(std::string(info.name), 22, false)
-            << padded(std::to_string(stats->counters.get(info.id)), 14) << "  "
-            << info.description << '\n';
-    }
+    for (const CounterRow& c : stats->counters)
+        out << "  " << padded(c.name, 22, false) << padded(std::to_string(c.value), 14) << "  "
+            << c.description << '\n';
     out << "Store:\n";
     out << "  tables                " << s.tables << " (" << s.table_entries << " entries, "
         << format_bytes(s.table_bytes) << ")\n";

@@ -33,7 +33,7 @@ Result<table::TableKey> resolve_key(CacheBackend& backend, std::string_view text
 // A KEY argument, resolved, and the row stored under it.
 struct KeyedRow {
     table::TableKey key{};
-    std::optional<store::TableRecord> row;  // nullopt: gone since the key was resolved
+    std::optional<TableRow> row;  // nullopt: gone since the key was resolved
 };
 
 // Returns resolve_key(text) and its row (backend.find_table). Fails as those two do.

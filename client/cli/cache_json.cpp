@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/cli/cache_json.h"
 
+#include "common/table/key_text.h"
 #include <cstdio>
 #include <string>
 
@@ -12,12 +13,12 @@ std::string checksum_hex(std::uint64_t checksum) {
     return text;
 }
 
-Json table_json(const store::TableRecord& row, std::int64_t now) {
+Json table_json(const TableRow& row, std::int64_t now) {
     Json meshes = Json::array();
     for (const auto& hash : row.mesh_hashes)
         meshes.push_back(hash.to_hex());
     Json j;
-    j["key"] = store::key_to_hex(row.key);
+    j["key"] = table::key_to_hex(row.key);
     j["meshes"] = std::move(meshes);
     j["chain"] = std::string(scene::chain_name(row.chain));
     j["light"] = row.light;
@@ -36,7 +37,7 @@ Json table_json(const store::TableRecord& row, std::int64_t now) {
     return j;
 }
 
-Json mesh_json(const store::MeshRecord& mesh) {
+Json mesh_json(const MeshRow& mesh) {
     Json j;
     j["hash"] = mesh.hash.to_hex();
     j["triangles"] = mesh.triangles;
@@ -45,16 +46,16 @@ Json mesh_json(const store::MeshRecord& mesh) {
     return j;
 }
 
-Json verify_json(const store::VerifyResult& result) {
+Json verify_json(const VerifyRow& result) {
     Json j;
-    j["key"] = store::key_to_hex(result.key);
-    j["status"] = std::string(store::verify_status_name(result.status));
+    j["key"] = table::key_to_hex(result.key);
+    j["status"] = std::string(verify_status_name(result.status));
     j["message"] = result.message;
     return j;
 }
 
-Json listed_mesh_json(const scene::MeshHash& hash, const store::MeshRecord* stored,
-                      const std::vector<const store::TableRecord*>& tables) {
+Json listed_mesh_json(const scene::MeshHash& hash, const MeshRow* stored,
+                      const std::vector<const TableRow*>& tables) {
     Json j;
     j["hash"] = hash.to_hex();
     j["stored"] = stored != nullptr;
@@ -62,16 +63,15 @@ Json listed_mesh_json(const scene::MeshHash& hash, const store::MeshRecord* stor
     j["bytes"] = stored ? Json(stored->bytes) : Json(nullptr);
     j["tables"] = Json::array();
     for (const auto* t : tables)
-        j["tables"].push_back(store::key_to_hex(t->key));
+        j["tables"].push_back(table::key_to_hex(t->key));
     return j;
 }
 
 Json stats_json(const CacheStats& stats) {
     Json counters = Json::object();
-    for (const auto& info : store::statistic_infos())
-        if (!info.retired)
-            counters[std::string(info.name)] = stats.counters.get(info.id);
-    const store::StoreSummary& s = stats.summary;
+    for (const CounterRow& c : stats.counters)
+        counters[c.name] = c.value;
+    const StoreTotals& s = stats.summary;
     Json totals;
     totals["tables"] = s.tables;
     totals["table_entries"] = s.table_entries;

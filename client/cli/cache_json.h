@@ -17,19 +17,19 @@ using Json = nlohmann::ordered_json;
 // {"key", "meshes": [hex...], "chain", "light", "receiver", "res", "entries",
 //  "payload_bytes", "format_version", "checksum" (16 hex digits), "compute_seconds",
 //  "created_at", "last_access", "age_seconds" (now - last_access), "producer", "params"}
-Json table_json(const store::TableRecord& row, std::int64_t now);
+Json table_json(const TableRow& row, std::int64_t now);
 
 // {"hash", "triangles", "bytes", "created_at"}
-Json mesh_json(const store::MeshRecord& mesh);
+Json mesh_json(const MeshRow& mesh);
 
 // {"key", "status", "message"}
-Json verify_json(const store::VerifyResult& result);
+Json verify_json(const VerifyRow& result);
 
 // One mesh of `ls --json`: {"hash", "stored", "triangles", "bytes" (both null when the
 // mesh is not stored), "tables": [key hex...]}; `stored` may be null, `tables` are the
 // tables that use the mesh.
-Json listed_mesh_json(const scene::MeshHash& hash, const store::MeshRecord* stored,
-                      const std::vector<const store::TableRecord*>& tables);
+Json listed_mesh_json(const scene::MeshHash& hash, const MeshRow* stored,
+                      const std::vector<const TableRow*>& tables);
 
 // {"counters": {name: value, ...} (every statistic not retired, in id order),
 //  "store": {"tables", "table_entries", "table_bytes", "meshes", "mesh_bytes",

@@ -151,7 +151,7 @@ int main(int argc, char** argv) {
     const bool writable = command.name == "evict" && !command.dry_run;
     std::string token;
     if (options.token_file) {
-        auto read = caustics::config::read_token_file(*options.token_file);
+        auto read = caustics::read_token_file(*options.token_file);
         if (!read) {
             std::fprintf(stderr, "caustics-cache: error: %s\n", read.error().message.c_str());
             return 1;

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The live-server CacheBackend (`caustics-cache --server HOST:PORT`): caustics.v1 calls
-// through net::AdminClient (CacheClient's deadlines and retries), replies mapped into the store's record types (cache_server_meshes.h) so that
-// every command prints what it prints offline: tables (ListTables, GetTableInfo), meshes
+// through net::AdminClient (CacheClient's deadlines and retries), replies mapped into the
+// CLI's rows (cache_model.h, cache_server_meshes.h) so that every command prints what it
+// prints offline: tables (ListTables, GetTableInfo), meshes
 // (ListMeshes), counters and store totals (GetStats), verification (VerifyTable),
 // evictions with their meshes (EvictTables) and exports that count as no use of the
 // table (StreamTable with inspect).
@@ -17,18 +18,18 @@ namespace caustics::cli {
 namespace {
 
 // Returns the status named at the start of a VerifyTable problem ("name: message").
-store::VerifyResult verify_result_of(const net::RemoteVerifyResult& r) {
-    store::VerifyResult out{r.key, store::VerifyStatus::ok, ""};
+VerifyRow verify_result_of(const net::RemoteVerifyResult& r) {
+    VerifyRow out{r.key, VerifyStatus::ok, ""};
     if (r.ok)
         return out;
     const std::string_view problem = r.problem;
     const std::string_view name = problem.substr(0, problem.find(": "));
-    out.status = store::VerifyStatus::undecodable;  // when the name is not one we know
+    out.status = VerifyStatus::undecodable;  // when the name is not one we know
     out.message = r.problem;
-    for (auto s : {store::VerifyStatus::missing, store::VerifyStatus::size_mismatch,
-                   store::VerifyStatus::checksum_mismatch, store::VerifyStatus::format_newer,
-                   store::VerifyStatus::undecodable, store::VerifyStatus::header_mismatch}) {
-        if (store::verify_status_name(s) == name) {
+    for (auto s : {VerifyStatus::missing, VerifyStatus::size_mismatch,
+                   VerifyStatus::checksum_mismatch, VerifyStatus::format_newer,
+                   VerifyStatus::undecodable, VerifyStatus::header_mismatch}) {
+        if (verify_status_name(s) == name) {
             out.status = s;
             out.message = name.size() + 2 <= problem.size()
                               ? std::string(problem.substr(name.size() + 2))
@@ -46,9 +47,9 @@ class ServerCacheBackend final : public CacheBackend {
 
     std::string describe() const override { return "server " + m_address; }
 
-    Result<std::vector<store::TableRecord>> list_tables() override {
+    Result<std::vector<TableRow>> list_tables() override {
         CAUSTICS_TRY_ASSIGN(const auto remote, m_admin->list_tables(std::nullopt));
-        std::vector<store::TableRecord> rows;
+        std::vector<TableRow> rows;
         rows.reserve(remote.size());
         for (const auto& r : remote)
             if (r.state == net::RemoteTableState::complete)
@@ -58,28 +59,28 @@ class ServerCacheBackend final : public CacheBackend {
         return rows;
     }
 
-    Result<std::vector<store::MeshRecord>> list_meshes() override {
+    Result<std::vector<MeshRow>> list_meshes() override {
         CAUSTICS_TRY_ASSIGN(const auto remote, m_admin->list_meshes());
-        std::vector<store::MeshRecord> rows;
+        std::vector<MeshRow> rows;
         rows.reserve(remote.size());
         for (const auto& m : remote)
             rows.push_back(mesh_row_of(m));
         return rows;  // ordered by hash, as the server sends them
     }
 
-    Result<std::optional<store::TableRecord>> find_table(const table::TableKey& key) override {
+    Result<std::optional<TableRow>> find_table(const table::TableKey& key) override {
         CAUSTICS_TRY_ASSIGN(const auto r, m_admin->table_record(key));
         if (r.state != net::RemoteTableState::complete)
-            return std::optional<store::TableRecord>();
-        return std::optional<store::TableRecord>(table_row_of(r));
+            return std::optional<TableRow>();
+        return std::optional<TableRow>(table_row_of(r));
     }
 
     Result<CacheStats> stats() override {
         CAUSTICS_TRY_ASSIGN(const auto remote, m_admin->stats());
         CacheStats out;
         for (const auto& c : remote.counters)
-            if (const auto id = store::statistic_from_name(c.name))
-                out.counters.set(*id, static_cast<std::int64_t>(c.value));
+            out.counters.push_back(
+                CounterRow{c.name, static_cast<std::int64_t>(c.value), c.description});
         out.summary.tables = remote.totals.tables;
         out.summary.table_entries = remote.table_entries;
         out.summary.table_bytes = remote.totals.table_bytes;
@@ -91,10 +92,10 @@ class ServerCacheBackend final : public CacheBackend {
         return out;
     }
 
-    Result<store::VerifyResult> verify(const table::TableKey& key) override {
+    Result<VerifyRow> verify(const table::TableKey& key) override {
         auto results = m_admin->verify(key, false);
         if (!results && results.error().code == ErrorCode::not_found)
-            return store::VerifyResult{key, store::VerifyStatus::missing,
+            return VerifyRow{key, VerifyStatus::missing,
                                        "no table under this key"};
         CAUSTICS_TRY(results);
         for (const auto& r : *results)
@@ -109,7 +110,7 @@ class ServerCacheBackend final : public CacheBackend {
     // an inspection read: the server counts nothing and leaves last_access.
     Result<std::optional<table::Table>> fetch_table(const table::TableKey& key) override {
         CAUSTICS_TRY_ASSIGN(const auto check, verify(key));
-        if (check.status != store::VerifyStatus::ok)
+        if (check.status != VerifyStatus::ok)
             return std::optional<table::Table>();
         auto table = m_admin->inspect_fetch(key);
         if (!table && table.error().code == ErrorCode::not_found)
@@ -126,7 +127,7 @@ class ServerCacheBackend final : public CacheBackend {
 
     // The rows of the evicted tables come from a listing made just before (EvictTables
     // names their keys), the meshes from the answer.
-    Result<store::EvictReport> evict_older_than(std::int64_t age_seconds,
+    Result<EvictReport> evict_older_than(std::int64_t age_seconds,
                                                 bool dry_run) override {
         CAUSTICS_TRY_ASSIGN(const auto before, list_tables());
         CAUSTICS_TRY_ASSIGN(const auto out, m_admin->evict_older_than(age_seconds, dry_run));

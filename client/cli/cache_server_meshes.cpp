@@ -5,8 +5,8 @@
 
 namespace caustics::cli {
 
-store::TableRecord table_row_of(const net::RemoteTableRecord& r) {
-    store::TableRecord t;
+TableRow table_row_of(const net::RemoteTableRecord& r) {
+    TableRow t;
     t.key = r.key;
     t.mesh_hashes = r.mesh_hashes;
     t.chain = r.chain;
@@ -25,23 +25,23 @@ store::TableRecord table_row_of(const net::RemoteTableRecord& r) {
     return t;
 }
 
-store::MeshRecord mesh_row_of(const net::RemoteMeshRecord& m) {
-    return store::MeshRecord{m.hash, m.triangles, m.bytes, m.created_unix_ms / 1000};
+MeshRow mesh_row_of(const net::RemoteMeshRecord& m) {
+    return MeshRow{m.hash, m.triangles, m.bytes, m.created_unix_ms / 1000};
 }
 
-store::EvictReport evict_report_of(const net::RemoteEvictResult& evicted,
-                                   const std::vector<store::TableRecord>& before) {
-    std::map<table::TableKey, const store::TableRecord*> by_key;
+EvictReport evict_report_of(const net::RemoteEvictResult& evicted,
+                                   const std::vector<TableRow>& before) {
+    std::map<table::TableKey, const TableRow*> by_key;
     for (const auto& t : before)
         by_key[t.key] = &t;
-    store::EvictReport report;
+    EvictReport report;
     report.bytes = evicted.bytes_freed;
     for (const auto& key : evicted.evicted) {
         const auto it = by_key.find(key);
         if (it != by_key.end()) {
             report.tables.push_back(*it->second);
         } else {
-            store::TableRecord row;
+            TableRow row;
             row.key = key;
             report.tables.push_back(std::move(row));
         }

@@ -102,7 +102,7 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequ
         net::ClientOptions options;
         if (request.server->token_file) {  // a bad file is the caller's error: no fallback
             CAUSTICS_TRY_ASSIGN(options.token,
-                                config::read_token_file(*request.server->token_file));
+                                read_token_file(*request.server->token_file));
         }
         auto client = net::CacheClient::connect(request.server->address, options);
         got = fetch(*client, requests, request, what);

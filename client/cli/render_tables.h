@@ -44,7 +44,7 @@ struct AcquiredTables {
 
 // Returns every table the scene calls for. Fails when the scene's parameters exceed the
 // bounder's limits, when the token file cannot be read or holds no valid token
-// (config::read_token_file), and — with require_server — when the service (remote, or
+// (read_token_file, common/util/token_file.h), and — with require_server — when the service (remote, or
 // embedded: its DB) cannot deliver: io_error for timeouts and connection failures, else
 // the service's error.
 Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequest& request);

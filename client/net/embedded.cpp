@@ -1,78 +1,51 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/net/embedded.h"
 
-#include <chrono>
 #include <cstdlib>
-#include <system_error>
 
-#include <grpcpp/grpcpp.h>
-
-#include "server/service/cache_core.h"
-#include "server/service/service_host.h"
-#include "server/store/sqlite_store.h"
+#include "server/api/embedded_server.h"
 
 namespace caustics::net {
 
-// Declared in destruction order: the host stops first, then the scheduler (inside the
-// core) waits for its jobs, then the store closes.
 struct EmbeddedService::State {
-    std::filesystem::path db_path;
-    std::unique_ptr<store::SqliteStore> store;
-    std::unique_ptr<service::CacheCore> core;
-    std::unique_ptr<service::ServiceHost> host;
+    std::unique_ptr<server_api::EmbeddedServer> server;
 };
 
 EmbeddedService::EmbeddedService(std::unique_ptr<State> state) : m_state(std::move(state)) {}
 
-EmbeddedService::~EmbeddedService() {
-    if (m_state && m_state->host)
-        m_state->host->shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
-}
+EmbeddedService::~EmbeddedService() = default;
 
 Result<std::unique_ptr<EmbeddedService>> EmbeddedService::start(
     const EmbeddedOptions& options) {
-    auto state = std::make_unique<State>();
+    server_api::EmbeddedServerOptions server;
     if (options.db_path.empty()) {
-        CAUSTICS_TRY_ASSIGN(state->db_path, default_cache_db());
+        CAUSTICS_TRY_ASSIGN(server.db_path, default_cache_db());
     } else {
-        state->db_path = options.db_path;
+        server.db_path = options.db_path;
     }
-    const std::filesystem::path folder = state->db_path.parent_path();
-    std::error_code ec;
-    if (!folder.empty() && !std::filesystem::exists(folder, ec)) {
-        std::filesystem::create_directories(folder, ec);
-        if (ec)
-            return fail(ErrorCode::io_error, "cache folder " + folder.string() +
-                                                 ": cannot create it: " + ec.message());
-    }
-    store::OpenOptions open;
-    open.create = true;
-    CAUSTICS_TRY_ASSIGN(state->store, store::SqliteStore::open(state->db_path, open));
-    service::CoreOptions core_options;
-    core_options.scheduler.threads = options.threads;
-    core_options.scheduler.max_jobs = std::max(1, options.max_jobs);
-    core_options.scheduler.producer = "caustics-render (embedded)";
-    state->core = std::make_unique<service::CacheCore>(*state->store, core_options);
-    CAUSTICS_TRY(state->core->recover());
-    service::HostOptions host_options;
-    host_options.listen = options.listen;
-    CAUSTICS_TRY_ASSIGN(state->host, service::ServiceHost::start(*state->core, host_options));
+    server.threads = options.threads;
+    server.max_jobs = options.max_jobs;
+    server.listen = options.listen;
+    auto state = std::make_unique<State>();
+    CAUSTICS_TRY_ASSIGN(state->server, server_api::EmbeddedServer::start(server));
     return std::unique_ptr<EmbeddedService>(new EmbeddedService(std::move(state)));
 }
 
 std::shared_ptr<grpc::Channel> EmbeddedService::channel() {
-    return m_state->host->in_process_channel();
+    return m_state->server->in_process_channel();
 }
 
 std::unique_ptr<CacheClient> EmbeddedService::client(ClientOptions options) {
-    return std::make_unique<CacheClient>(channel(), "embedded:" + m_state->db_path.string(),
+    return std::make_unique<CacheClient>(channel(), "embedded:" + db_path().string(),
                                          std::move(options),
                                          CacheClient::Transport::in_process);
 }
 
-int EmbeddedService::port() const { return m_state->host->port(); }
+int EmbeddedService::port() const { return m_state->server->port(); }
 
-const std::filesystem::path& EmbeddedService::db_path() const { return m_state->db_path; }
+const std::filesystem::path& EmbeddedService::db_path() const {
+    return m_state->server->db_path();
+}
 
 Result<std::filesystem::path> default_cache_db() {
     if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) {

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // EmbeddedService: the cache service run inside the worker process on a local SQLite
 // file (DESIGN.md §2 "embedded default"): the same store, scheduler and gRPC handlers
-// as caustics-server, reached through an in-process channel (no socket), so that one
+// as caustics-server (server/api/embedded_server.h, the server's public API for it),
+// reached through an in-process channel (no socket), so that one
 // command renders a scene with nothing else running and the remote path is the same
 // code behind another channel. It can also listen on a loopback port (tests).
 #pragma once
@@ -47,7 +48,7 @@ class EmbeddedService {
     // Returns the SQLite file in use.
     const std::filesystem::path& db_path() const;
 
-    // Implementation state (store, core, host; embedded.cpp).
+    // Implementation state (the server_api::EmbeddedServer; embedded.cpp).
     struct State;
 
   private:

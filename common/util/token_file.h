@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The shared-secret token file of caustics-server --token-file, and of the clients'
 // --token-file (caustics-cache, caustics-render): its first line, surrounding whitespace
-// trimmed, at least 16 characters. Header-only so that the clients, which do not link
-// caustics_server_lib, read it by the same rule.
+// trimmed, at least 16 characters. In common/ because both sides read it by the same rule
+// (the clients include nothing of server/ but its public API).
 #pragma once
 
 #include <filesystem>
@@ -11,7 +11,7 @@
 
 #include "common/util/result.h"
 
-namespace caustics::config {
+namespace caustics {
 
 // The shortest token accepted.
 inline constexpr std::size_t k_min_token_chars = 16;
@@ -34,4 +34,4 @@ inline Result<std::string> read_token_file(const std::filesystem::path& path) {
     return token;
 }
 
-}  // namespace caustics::config
+}  // namespace caustics

@@ -55,7 +55,7 @@ bool is_loopback_address(std::string_view listen);
 // invalid_argument saying which flag is missing.
 Result<void> check_listen_policy(const ServerConfig& config);
 
-// Reads the token file (config::read_token_file, token_file.h): its first line,
+// Reads the token file (read_token_file, common/util/token_file.h): its first line,
 // surrounding whitespace trimmed. Fails io_error when unreadable, invalid_argument when
 // empty or shorter than 16 characters.
 Result<std::string> load_token(const std::filesystem::path& path);

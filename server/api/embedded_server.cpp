@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "server/api/embedded_server.h"
+
+#include <algorithm>
+#include <chrono>
+#include <system_error>
+
+#include <grpcpp/grpcpp.h>
+
+#include "server/service/cache_core.h"
+#include "server/service/service_host.h"
+#include "server/store/sqlite_store.h"
+
+namespace caustics::server_api {
+
+// Declared in destruction order: the host stops first, then the scheduler (inside the
+// core) waits for its jobs, then the store closes.
+struct EmbeddedServer::State {
+    std::filesystem::path db_path;
+    std::unique_ptr<store::SqliteStore> store;
+    std::unique_ptr<service::CacheCore> core;
+    std::unique_ptr<service::ServiceHost> host;
+};
+
+EmbeddedServer::EmbeddedServer(std::unique_ptr<State> state) : m_state(std::move(state)) {}
+
+EmbeddedServer::~EmbeddedServer() {
+    if (m_state && m_state->host)
+        m_state->host->shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+}
+
+Result<std::unique_ptr<EmbeddedServer>> EmbeddedServer::start(
+    const EmbeddedServerOptions& options) {
+    auto state = std::make_unique<State>();
+    state->db_path = options.db_path;
+    const std::filesystem::path folder = state->db_path.parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::exists(folder, ec)) {
+        std::filesystem::create_directories(folder, ec);
+        if (ec)
+            return fail(ErrorCode::io_error, "cache folder " + folder.string() +
+                                                 ": cannot create it: " + ec.message());
+    }
+    store::OpenOptions open;
+    open.create = true;
+    CAUSTICS_TRY_ASSIGN(state->store, store::SqliteStore::open(state->db_path, open));
+    service::CoreOptions core_options;
+    core_options.scheduler.threads = options.threads;
+    core_options.scheduler.max_jobs = std::max(1, options.max_jobs);
+    core_options.scheduler.producer = options.producer;
+    state->core = std::make_unique<service::CacheCore>(*state->store, core_options);
+    CAUSTICS_TRY(state->core->recover());
+    service::HostOptions host_options;
+    host_options.listen = options.listen;
+    CAUSTICS_TRY_ASSIGN(state->host, service::ServiceHost::start(*state->core, host_options));
+    return std::unique_ptr<EmbeddedServer>(new EmbeddedServer(std::move(state)));
+}
+
+std::shared_ptr<grpc::Channel> EmbeddedServer::in_process_channel() {
+    return m_state->host->in_process_channel();
+}
+
+int EmbeddedServer::port() const { return m_state->host->port(); }
+
+const std::filesystem::path& EmbeddedServer::db_path() const { return m_state->db_path; }
+
+}  // namespace caustics::server_api

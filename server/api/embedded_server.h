@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: Apache-2.0
+// The server's public API for running it inside another process (DESIGN.md §2 "embedded
+// default"): the same store, scheduler and gRPC handlers as caustics-server on a local
+// SQLite file, reached through an in-process channel (and optionally a loopback port).
+// Clients include only server/api/ headers (.ci/check_includes.py); this one pulls in no
+// gRPC, SQLite or service internals.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "common/util/result.h"
+
+namespace grpc {
+class Channel;
+}
+
+namespace caustics::server_api {
+
+struct EmbeddedServerOptions {
+    std::filesystem::path db_path;  // the SQLite file; created (with its folder) if absent
+    int threads = 0;                // bounder threads per job; 0 = all cores
+    int max_jobs = 1;               // jobs running at once
+    std::string producer = "caustics-render (embedded)";  // stored with each table
+    std::string listen;             // empty: in-process only; e.g. "127.0.0.1:0"
+};
+
+class EmbeddedServer {
+  public:
+    // Opens (creating the file and its folder when needed) the SQLite store, restarts
+    // jobs an earlier run left unfinished, and starts the service. Fails io_error when
+    // the folder or file cannot be created or opened (or the address not bound),
+    // invalid_argument when the file's schema is newer than this program's.
+    static Result<std::unique_ptr<EmbeddedServer>> start(const EmbeddedServerOptions& options);
+    // Stops the service (in-flight calls get 2 s), waits for running jobs, closes the DB.
+    ~EmbeddedServer();
+    EmbeddedServer(const EmbeddedServer&) = delete;
+    EmbeddedServer& operator=(const EmbeddedServer&) = delete;
+
+    // Returns a new in-process channel to the service.
+    std::shared_ptr<grpc::Channel> in_process_channel();
+    // Returns the bound TCP port when `listen` was given, else 0.
+    int port() const;
+    // Returns the SQLite file in use.
+    const std::filesystem::path& db_path() const;
+
+    // Implementation state (store, core, host; embedded_server.cpp).
+    struct State;
+
+  private:
+    explicit EmbeddedServer(std::unique_ptr<State> state);
+    std::unique_ptr<State> m_state;
+};
+
+}  // namespace caustics::server_api
