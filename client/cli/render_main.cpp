@@ -96,7 +96,7 @@ int main(int argc, char** argv) {
     // Tables (none in lighttrace mode: the light tracer needs no precompute).
     cli::AcquiredTables tables;
     if (options.mode != render::RenderMode::lighttrace) {
-        cli::TableRequest request{options.server, threads, !options.quiet,
+        cli::TableSource request{options.server, threads, !options.quiet,
                                   options.require_server, options.cache_db};
         auto got = cli::acquire_tables(*scene, request);
         if (!got)

@@ -26,7 +26,7 @@ void note(const std::string& line) {
 }
 
 // The in-process bounder (no service): the fallback, and what caustics-bounds does.
-Result<AcquiredTables> compute_here(const scene::Scene& scene, const TableRequest& request) {
+Result<AcquiredTables> compute_here(const scene::Scene& scene, const TableSource& request) {
     bounds::ComputeOptions options;
     options.threads = request.threads;
     options.progress = request.progress;
@@ -41,7 +41,7 @@ Result<AcquiredTables> compute_here(const scene::Scene& scene, const TableReques
 
 // Fetches the tables through `client` (remote or embedded).
 Result<AcquiredTables> fetch(net::CacheClient& client, const net::SceneRequests& requests,
-                             const TableRequest& request, const std::string& name) {
+                             const TableSource& request, const std::string& name) {
     CAUSTICS_TRY(client.wait_connected());
     net::FetchOptions options;
     options.progress = request.progress;
@@ -84,7 +84,7 @@ class QuietService {
 
 }  // namespace
 
-Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequest& request) {
+Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSource& request) {
     const auto start = std::chrono::steady_clock::now();
     if (scene.caustics.grid_resolution > bounds::k_max_bounds_res)
         return compute_here(scene, request);  // fails with the bounder's message

@@ -25,7 +25,9 @@ struct RemoteService {
     std::optional<std::string> token_file;  // --token-file PATH: the shared secret
 };
 
-struct TableRequest {
+// Where and how caustics-render obtains its tables (the --server/--cache-db flags); not
+// to be confused with bounds::TablePlan, what one table depends on.
+struct TableSource {
     std::optional<RemoteService> server;  // --server [--token-file]; absent: embedded
     int threads = 0;                      // 0: all cores
     bool progress = true;                 // progress bars and notes on a terminal
@@ -47,6 +49,6 @@ struct AcquiredTables {
 // (read_token_file, common/util/token_file.h), and — with require_server — when the service (remote, or
 // embedded: its DB) cannot deliver: io_error for timeouts and connection failures, else
 // the service's error.
-Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequest& request);
+Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSource& request);
 
 }  // namespace caustics::cli
