@@ -1,6 +1,5 @@
 # SPDX-License-Identifier: Apache-2.0
 target_sources(caustics_common PRIVATE
-  interval.cpp
   polynomial.cpp
   polynomial_transform.cpp
   bernstein.cpp

@@ -80,26 +80,106 @@ inline double next_down(double v) {
     return std::bit_cast<double>(v > 0.0 ? b - 1 : b + 1);
 }
 
-Interval operator+(const Interval& a, const Interval& b);
-Interval operator-(const Interval& a, const Interval& b);
-Interval operator*(const Interval& a, const Interval& b);
+// The operations, inline: the exact solver's interval exclusion calls them in its
+// innermost loop (issue 10: out of line they took 75 % of a refraction render).
+namespace interval_detail {
+
+// [lo, hi] widened by one ulp on each side: encloses the exact result of a correctly
+// rounded operation whose rounded endpoints are lo and hi.
+inline Interval widen(double lo, double hi) { return {next_down(lo), next_up(hi)}; }
+
+// Product with the interval convention 0 * inf = 0 (the factor 0 is exact, so the
+// product set is {0}); avoids NaN endpoints for entire() * [0, 0].
+inline double mul0(double a, double b) { return (a == 0.0 || b == 0.0) ? 0.0 : a * b; }
+
+}  // namespace interval_detail
+
+inline Interval Interval::from_value_and_error(double v, double err) {
+    err = std::fabs(err);
+    return interval_detail::widen(v - err, v + err);
+}
+
+inline double Interval::width() const {
+    if (is_empty()) return 0.0;
+    return next_up(m_upper - m_lower);
+}
+
+inline double Interval::midpoint() const {
+    if (is_empty()) return std::numeric_limits<double>::quiet_NaN();
+    return 0.5 * m_lower + 0.5 * m_upper;
+}
+
+inline Interval operator+(const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    return interval_detail::widen(a.lower() + b.lower(), a.upper() + b.upper());
+}
+
+inline Interval operator-(const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    return interval_detail::widen(a.lower() - b.upper(), a.upper() - b.lower());
+}
+
+inline Interval operator*(const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    using interval_detail::mul0;
+    const double p[4] = {mul0(a.lower(), b.lower()), mul0(a.lower(), b.upper()),
+                         mul0(a.upper(), b.lower()), mul0(a.upper(), b.upper())};
+    return interval_detail::widen(std::min({p[0], p[1], p[2], p[3]}),
+                                  std::max({p[0], p[1], p[2], p[3]}));
+}
+
 // Division; returns entire() if b contains 0 and empty if either operand is empty.
-Interval operator/(const Interval& a, const Interval& b);
-Interval operator+(const Interval& a, double b);
-Interval operator+(double a, const Interval& b);
-Interval operator-(const Interval& a, double b);
-Interval operator-(double a, const Interval& b);
-Interval operator*(const Interval& a, double b);
-Interval operator*(double a, const Interval& b);
-Interval operator/(const Interval& a, double b);
-Interval operator/(double a, const Interval& b);
+inline Interval operator/(const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    if (b.contains(0.0)) return Interval::entire();
+    // b has one sign, so a / b is monotone in each endpoint; x / inf = 0 is exact.
+    const double q[4] = {a.lower() / b.lower(), a.lower() / b.upper(),
+                         a.upper() / b.lower(), a.upper() / b.upper()};
+    double lo = q[0], hi = q[0];
+    for (double v : q) {
+        // inf / inf is NaN: only possible if both a and b are unbounded, where the
+        // quotient set is unbounded too.
+        if (std::isnan(v)) return Interval::entire();
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+    }
+    return interval_detail::widen(lo, hi);
+}
+
+inline Interval& Interval::operator+=(const Interval& o) { return *this = *this + o; }
+inline Interval& Interval::operator-=(const Interval& o) { return *this = *this - o; }
+inline Interval& Interval::operator*=(const Interval& o) { return *this = *this * o; }
+inline Interval& Interval::operator/=(const Interval& o) { return *this = *this / o; }
+
+inline Interval operator+(const Interval& a, double b) { return a + Interval(b); }
+inline Interval operator+(double a, const Interval& b) { return Interval(a) + b; }
+inline Interval operator-(const Interval& a, double b) { return a - Interval(b); }
+inline Interval operator-(double a, const Interval& b) { return Interval(a) - b; }
+inline Interval operator*(const Interval& a, double b) { return a * Interval(b); }
+inline Interval operator*(double a, const Interval& b) { return Interval(a) * b; }
+inline Interval operator/(const Interval& a, double b) { return a / Interval(b); }
+inline Interval operator/(double a, const Interval& b) { return Interval(a) / b; }
 
 // sqrt of the non-negative part of a: [sqrt(max(lower, 0)), sqrt(upper)] rounded
 // outward (lower end clamped at 0); empty if a is empty or upper < 0.
-Interval sqrt(const Interval& a);
+inline Interval sqrt(const Interval& a) {
+    if (a.is_empty() || a.upper() < 0.0) return Interval::empty_set();
+    // IEEE sqrt is correctly rounded; widen by one ulp and keep the lower end >= 0.
+    const double lo = std::max(a.lower(), 0.0);
+    return {std::max(0.0, next_down(std::sqrt(lo))), next_up(std::sqrt(a.upper()))};
+}
+
 // Smallest interval holding both a and b.
-Interval hull(const Interval& a, const Interval& b);
+inline Interval hull(const Interval& a, const Interval& b) {
+    if (a.is_empty()) return b;
+    if (b.is_empty()) return a;
+    return {std::min(a.lower(), b.lower()), std::max(a.upper(), b.upper())};
+}
+
 // a ∩ b (possibly empty).
-Interval intersect(const Interval& a, const Interval& b);
+inline Interval intersect(const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    return {std::max(a.lower(), b.lower()), std::min(a.upper(), b.upper())};
+}
 
 }  // namespace caustics::math
