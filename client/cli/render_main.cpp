@@ -16,6 +16,7 @@
 #include "client/render/integrator.h"
 #include "client/render/light_tracer.h"
 #include "client/render/renderer.h"
+#include "client/render/solve_recorder.h"
 #include "common/scene/scene.h"
 #include "common/util/parallel.h"
 
@@ -115,6 +116,11 @@ int main(int argc, char** argv) {
     integrator_options.mode = options.mode;
     integrator_options.gamma = {options.gamma_mode, options.gamma.value_or(scene->render.gamma)};
     integrator_options.max_specular_depth = options.max_specular_depth;
+    std::optional<render::SolveRecorder> recorder;  // --record-solves
+    if (options.record_solves) {
+        recorder.emplace(options.record_lookups);
+        integrator_options.solve_recorder = &*recorder;
+    }
     auto integrator = render::Integrator::create(*scene, *embree, tables.tables,
                                                  integrator_options);
     if (!integrator)
@@ -174,6 +180,15 @@ int main(int argc, char** argv) {
                                               options.exposure);
             !w)
             return error(w.error().message);
+    }
+    if (recorder) {
+        const solve::SolveRecordFile recorded = recorder->file();
+        if (auto w = solve::write_solve_records(*options.record_solves, recorded); !w)
+            return error(w.error().message);
+        if (!options.quiet)
+            std::printf("recorded %zu solves of %llu lookups in %s\n", recorded.records.size(),
+                        static_cast<unsigned long long>(recorded.lookups),
+                        options.record_solves->c_str());
     }
     if (options.stats)
         print_stats(*result);

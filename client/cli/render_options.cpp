@@ -60,6 +60,9 @@ Options for scripting or debugging:
                        or per cell for --irradiance-map)
   --max-specular-depth N  specular bounces along camera paths (default 10)
   --stats              print estimator and light-tracer counters
+  --record-solves FILE write the exact-solver calls of the first cell lookups to FILE
+                       (replayed and timed by caustics-solve-bench)
+  --record-lookups N   lookups --record-solves records (default 20000)
   -q, --quiet          no scene summary and no progress bar
   -h, --help           show this help
   --version            print the version
@@ -163,6 +166,11 @@ RenderOptions parse_render_options(int argc, char** argv) {
             o.max_specular_depth = static_cast<int>(args.integer(0, 1000));
         } else if (arg == "--stats") {
             o.stats = true;
+        } else if (arg == "--record-solves") {
+            o.record_solves = args.value();
+        } else if (arg == "--record-lookups") {
+            o.record_lookups = static_cast<std::uint64_t>(args.integer(1, 1LL << 32));
+            o.record_lookups_given = true;
         } else if (arg == "-q" || arg == "--quiet") {
             o.quiet = true;
         } else {
@@ -185,6 +193,8 @@ RenderOptions parse_render_options(int argc, char** argv) {
                          "target)");
     if (o.gamma && o.gamma_mode == table::GammaChoice::fixed && *o.gamma == 0.0)
         args.usage_error("--gamma must be > 0 in fixed mode");
+    if (o.record_lookups_given && !o.record_solves)
+        args.usage_error("--record-lookups only applies to --record-solves");
     if (o.preview_path && o.irradiance_map)
         args.usage_error("--preview is for camera images, not --irradiance-map");
     return o;

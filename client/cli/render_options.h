@@ -34,6 +34,9 @@ struct RenderOptions {
     std::uint64_t photons = 0;            // --photons N per light per pass; 0: default
     int max_specular_depth = 10;
     bool stats = false;
+    std::optional<std::string> record_solves;  // --record-solves FILE (issue 10 bench)
+    std::uint64_t record_lookups = 20000;      // --record-lookups N
+    bool record_lookups_given = false;
     bool quiet = false;
 };
 

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/render/caustic_estimator.h"
 
+#include "client/render/solve_recorder.h"
+
 #include <cmath>
 #include <optional>
 
@@ -87,6 +89,12 @@ bool is_finite(double v) { return std::isfinite(v); }
 Spectrum CausticEstimator::tuple_contribution(std::size_t table_index, std::uint32_t tuple,
                                               const Vec3& x, ReceiverSide side,
                                               IntegratorStats* stats) const {
+    return contribution(table_index, tuple, x, side, stats, false);
+}
+
+Spectrum CausticEstimator::contribution(std::size_t table_index, std::uint32_t tuple,
+                                        const Vec3& x, ReceiverSide side,
+                                        IntegratorStats* stats, bool record) const {
     const Prepared& p = m_tables[table_index];
     const table::TableHeader& h = p.table->header();
     const table::TupleRef ref = h.tuples.decode(tuple);
@@ -97,8 +105,11 @@ Spectrum CausticEstimator::tuple_contribution(std::size_t table_index, std::uint
     const Vec3 n_r = m_scene->receivers[h.receiver].quad.normal();
     solve::SolveOptions opt = m_options.solve;
     opt.receiver_normal = n_r;  // E_j per unit area of the receiver plane (§6.3)
-    const solve::SolveResult solved = solve::solve_paths_with_stats(
-        bounds::specular_triangle_of(mesh, ref.triangle), p.light, x, p.event, mat.ior, opt);
+    const bounds::SpecularTriangle tri = bounds::specular_triangle_of(mesh, ref.triangle);
+    if (record)
+        m_options.solve_recorder->record({tri, p.light, x, n_r, p.event, mat.ior});
+    const solve::SolveResult solved =
+        solve::solve_paths_with_stats(tri, p.light, x, p.event, mat.ior, opt);
     if (stats) {
         ++stats->tuples_solved;
         stats->paths_found += solved.paths.size();
@@ -157,13 +168,14 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
         const auto ci = static_cast<std::uint32_t>(c.i), cj = static_cast<std::uint32_t>(c.j);
         if (stats)
             ++stats->lookups;
+        const bool record = m_options.solve_recorder && m_options.solve_recorder->begin_lookup();
         if (m_options.mode != RenderMode::bounded) {
             // Enumerate: every listed tuple with P = 1; B = 0 entries carry no light
             // (the bound is conservative), as in bounded mode where their P is 0.
             const table::CellView cell = p.table->cell(ci, cj);
             for (std::size_t e = 0; e < cell.size(); ++e)
                 if (cell.bounds()[e] > 0.0f)
-                    sum += tuple_contribution(k, cell.tuples()[e], x, side, stats);
+                    sum += contribution(k, cell.tuples()[e], x, side, stats, record);
             continue;
         }
         std::optional<table::CellSampler> local;
@@ -179,7 +191,7 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
         s.draw(uniforms.data(), &selected);
         // Horvitz-Thompson: each selected tuple's contribution divided by its P_T (§4.3).
         for (const table::Selected& sel : selected)
-            sum += tuple_contribution(k, sel.tuple, x, side, stats) / sel.probability;
+            sum += contribution(k, sel.tuple, x, side, stats, record) / sel.probability;
     }
     return sum;
 }

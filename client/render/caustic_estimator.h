@@ -56,6 +56,10 @@ private:
 
     const table::CellSampler& sampler(const Prepared& p, std::uint32_t i,
                                       std::uint32_t j) const;
+    // tuple_contribution, recording the solver call in m_options.solve_recorder when
+    // `record` (the lookup was claimed by the recorder).
+    Spectrum contribution(std::size_t table_index, std::uint32_t tuple, const Vec3& x,
+                          ReceiverSide side, IntegratorStats* stats, bool record) const;
 
     const scene::Scene* m_scene;
     const EmbreeScene* m_embree;

@@ -43,6 +43,8 @@ namespace caustics::render {
 
 enum class RenderMode { bounded, enumerate, lighttrace };
 
+class SolveRecorder;  // client/render/solve_recorder.h
+
 struct IntegratorOptions {
     // bounded: P_T from the cell sampler; enumerate: every listed tuple with P = 1;
     // lighttrace: no caustic estimator on camera paths (the light tracer adds caustics);
@@ -55,6 +57,9 @@ struct IntegratorOptions {
     // bytes per entry + 150 per cell once all are built) instead of rebuilding it per
     // lookup (about 1 us per lookup on plane1k's 26 entries per cell). Same estimates.
     bool cache_cell_samplers = true;
+    // When set, the solver calls of the first lookups are recorded there (the
+    // recorder's limit; caustics-render --record-solves). Not owned; outlives renders.
+    SolveRecorder* solve_recorder = nullptr;
 };
 
 // Counters of one or many estimates (summed by the caller).

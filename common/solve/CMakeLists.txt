@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: Apache-2.0
-target_sources(caustics_common PRIVATE specular_solve.cpp path_geometry.cpp)
+target_sources(caustics_common PRIVATE specular_solve.cpp path_geometry.cpp solve_record.cpp)

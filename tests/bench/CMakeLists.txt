@@ -8,6 +8,15 @@ add_test(NAME bounds_bench_smoke
           --samples 2000 --threads 1,2)
 set_tests_properties(bounds_bench_smoke PROPERTIES LABELS "bench;smoke")
 
+# Exact-solver calls of a render (caustics-render --record-solves), replayed and timed on
+# one thread per chain, found / none (issue 10). Smoke test: record a tiny render, replay.
+add_executable(caustics-solve-bench solve_bench.cpp)
+target_link_libraries(caustics-solve-bench PRIVATE caustics_common caustics_warnings)
+add_test(NAME solve_bench_smoke
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/solve_bench_smoke.sh $<TARGET_FILE:caustics-render>
+          $<TARGET_FILE:caustics-solve-bench> ${CAUSTICS_TEST_MESHES_DIR})
+set_tests_properties(solve_bench_smoke PROPERTIES LABELS "bench;smoke")
+
 # Error of a render against a reference (relMSE), used by accuracy_time.py.
 add_executable(caustics-imgdiff imgdiff.cpp)
 target_link_libraries(caustics-imgdiff PRIVATE caustics_image caustics_warnings)
