@@ -8,6 +8,16 @@ add_test(NAME bounds_bench_smoke
           --samples 2000 --threads 1,2)
 set_tests_properties(bounds_bench_smoke PROPERTIES LABELS "bench;smoke")
 
+# Throughput of the exact path solver (solve_paths) on the Plane scene; the unit test
+# SpecularSolveCases.Plane1kTracedTargetsAreFound checks the same loop's results.
+add_executable(caustics-solve-bench solve_bench.cpp)
+target_link_libraries(caustics-solve-bench PRIVATE caustics_test_support caustics_warnings)
+# Smoke test: two targets, one repetition; exit 0 means every traced path was found
+# again (no timing asserted).
+add_test(NAME solve_bench_smoke
+  COMMAND caustics-solve-bench ${CAUSTICS_TEST_MESHES_DIR}/plane1k.obj --targets 2 --reps 1)
+set_tests_properties(solve_bench_smoke PROPERTIES LABELS "bench;smoke")
+
 # Error of a render against a reference (relMSE), used by accuracy_time.py.
 add_executable(caustics-imgdiff imgdiff.cpp)
 target_link_libraries(caustics-imgdiff PRIVATE caustics_image caustics_warnings)

@@ -1,11 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // solve_paths: no false positives (off-caustic points, total internal reflection, light
-// behind), agreement with the oracle's path counts, and a throughput report on plane1k.
+// behind), agreement with the oracle's path counts, and forward-traced paths on plane1k
+// found again (the throughput of that loop is tests/bench/solve_bench.cpp).
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <random>
 #include <utility>
@@ -139,20 +138,26 @@ TEST(SpecularSolveCases, WorkCapAndDegenerateTriangle) {
                     .empty());
 }
 
-// Throughput on the Plane scene (light (3, 1, 4), floor y = 0): every triangle of
-// plane1k against receiver points that do receive caustic light. Reported, not asserted.
-TEST(SpecularSolveCases, Plane1kThroughput) {
+// The Plane scene (light (3, 1, 4), floor y = 0) on the vendored plane1k.obj: receiver
+// points traced forward from random triangles of the mesh at (u, v) = (0.3, 0.3). Solving
+// every triangle against each point finds that path again on its own triangle, within the
+// work cap. Correctness only: the throughput of the same loop is `caustics-solve-bench`
+// (tests/bench/solve_bench.cpp).
+TEST(SpecularSolveCases, Plane1kTracedTargetsAreFound) {
     const std::filesystem::path file =
         std::filesystem::path(CAUSTICS_TEST_MESHES) / "plane1k.obj";
     auto mesh = scene::load_obj(file);
-    if (!mesh)
-        GTEST_SKIP() << "plane1k.obj not available";
+    ASSERT_TRUE(mesh.has_value())
+        << "the vendored test mesh " << file << " (tests/data/meshes) is missing or does "
+        << "not load: " << mesh.error().message;
+    ASSERT_EQ(mesh->triangle_count(), 1194u) << file;
     const Vec3 light(3.0, 1.0, 4.0);
     const geometry::Receiver floor{Vec3(-3, 0, 3), Vec3(6, 0, 0), Vec3(0, 0, -6)};
     std::mt19937_64 rng(24);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
-    std::vector<Vec3> targets;
-    while (targets.size() < 20) {
+    std::vector<std::pair<std::size_t, Vec3>> targets;  // source triangle, x2
+    for (int draws = 0; targets.size() < 20; ++draws) {
+        ASSERT_LT(draws, 2000) << "too few forward-traced paths reach the floor";
         const auto k = static_cast<std::size_t>(
             uni(rng) * 0.999 * static_cast<double>(mesh->triangle_count()));
         if (mesh->is_degenerate(k))
@@ -161,46 +166,28 @@ TEST(SpecularSolveCases, Plane1kThroughput) {
             ct::trace_one_bounce(ct::specular_triangle(*mesh, k), 0.3, 0.3, light, floor,
                                  ct::SpecularEvent::reflection, 1.5);
         if (hit)
-            targets.push_back(hit->x2);
+            targets.emplace_back(k, hit->x2);
     }
     SolveOptions opt;
     opt.receiver_normal = Vec3(0, 1, 0);
-    std::size_t solves = 0, paths = 0, boxes = 0;
-    bool exceeded = false;
-    std::vector<std::pair<std::size_t, Vec3>> with_paths;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const Vec3& x2 : targets) {
+    std::size_t paths = 0, exceeded = 0;
+    for (const auto& [source, x2] : targets) {
+        bool found = false;
         for (std::size_t k = 0; k < mesh->triangle_count(); ++k) {
             const auto tri = to_solver(ct::specular_triangle(*mesh, k));
             const auto r =
                 solve_paths_with_stats(tri, light, x2, Event::reflection, 1.5, opt);
-            ++solves;
             paths += r.paths.size();
-            if (!r.paths.empty())
-                with_paths.emplace_back(k, x2);
-            boxes += r.stats.boxes;
-            exceeded = exceeded || r.stats.work_exceeded;
+            exceeded += r.stats.work_exceeded ? 1 : 0;
+            if (k == source)
+                for (const SpecularPath& p : r.paths)
+                    found = found || (std::fabs(p.u - 0.3) < 1e-7 && std::fabs(p.v - 0.3) < 1e-7);
         }
+        EXPECT_TRUE(found) << "the traced path of triangle " << source << " at (0.3, 0.3) "
+                           << "is not among its solutions";
     }
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // The triangles that do hold a path (Krawczyk + Newton run), ten times each.
-    const auto t1 = std::chrono::steady_clock::now();
-    for (int rep = 0; rep < 10; ++rep)
-        for (const auto& [k, x2] : with_paths)
-            EXPECT_FALSE(solve_paths(to_solver(ct::specular_triangle(*mesh, k)), light,
-                                     x2, Event::reflection, 1.5, opt)
-                             .empty());
-    const double s1 =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-    std::printf("plane1k: %.0f solves/s on triangles holding a path (%zu pairs)\n",
-                10.0 * static_cast<double>(with_paths.size()) / s1, with_paths.size());
     EXPECT_GE(paths, targets.size());
-    EXPECT_FALSE(exceeded);
-    std::printf("plane1k: %zu solves in %.3f s = %.0f solves/s, %zu paths, %.2f "
-                "boxes/solve\n",
-                solves, s, static_cast<double>(solves) / s, paths,
-                static_cast<double>(boxes) / static_cast<double>(solves));
+    EXPECT_EQ(exceeded, 0u) << "solves that hit the work cap";
 }
 
 }  // namespace
