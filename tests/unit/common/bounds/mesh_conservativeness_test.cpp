@@ -1,7 +1,34 @@
 // SPDX-License-Identifier: Apache-2.0
-// Conservativeness of bound_triangle on every test mesh (tests/data/meshes): seeded random admissible paths
-// (brute-force oracle, tests/support) must find an entry of their triangle at their cell
-// with bound >= E (up to the oracle's finite-difference error estimate). Zero violations.
+// Conservativeness of bound_triangle on every test mesh (tests/data/meshes): seeded random
+// admissible paths (brute-force oracle, tests/support) must find an entry of their triangle
+// at their cell with bound >= E (up to the oracle's finite-difference error estimate).
+// Zero violations.
+//
+// So that a case cannot pass vacuously, each also asserts how much it checked and how
+// tight its bounds are (Limits): at least `min_checked` paths checked (admissible, with a
+// reliable FD estimate and an entry at their cell), at most a fraction `max_unbounded` of
+// those checks on an unbounded entry (k_unbounded: no finite bound), and a median bound / E
+// of at most `max_median` over the finite ones. Measured on the code of issue 15 (sampler
+// and bounder are deterministic, so the values are exact for that code; the limits leave
+// room for changes of the bounder, not for noise):
+//
+//                                  measured (issue 15)           |        limits
+//   case                     checked  on unbounded   median   p99 | checked  unbnd median
+//   plane_low R                98952   5933 (6.0 %)   1.28  19.7 |   90000   10 %    2.0
+//   plane R                    94155   1140 (1.2 %)   1.22  4.38 |   85000    3 %    2.0
+//   plane1k R (res 512)        75079   3156 (4.2 %)   1.42  21.2 |   67000    7 %    2.0
+//   plane7k R                  79920   1801 (2.3 %)   1.36  9.27 |   72000    4 %    2.0
+//   slab T 1.5                 52816   3123 (5.9 %)   1.21  15.5 |   47000   10 %    2.0
+//   ball80 T 1.5               55828  33632 (60.2 %)  3.19   181 |   50000   70 %    5.0
+//   ball80 R                   55418      0 (0 %)     1.41  3.19 |   50000    1 %    2.0
+//   ball320 T 1.5              53075  22704 (42.8 %)  2.10   104 |   47000   55 %    3.5
+//   ball320 R                  46679      0 (0 %)     1.37  2.71 |   42000    1 %    2.0
+//   stdsphere T 1.5            68579   7113 (10.4 %)  1.16    44 |   61000   15 %    2.0
+//   pool4k T 1.33             100000   3224 (3.2 %)   1.07  9.96 |   90000    6 %    1.6
+//   pool4k T 1.33 flipped uv  100000   3224 (3.2 %)   1.07  9.96 |   90000    6 %    1.6
+//   bunny200 R                 37756    857 (2.3 %)   1.53  27.8 |   34000    4 %    2.5
+//
+// Every run prints its own values (the "[bounds]" line) next to its limits.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -52,6 +79,13 @@ struct MeshCase {
     std::uint64_t seed = 1;
 };
 
+// What a case must reach (see the table at the top).
+struct Limits {
+    std::size_t min_checked = 1;   // paths whose bound was compared with E
+    double max_unbounded = 0.0;    // fraction of those checks on a k_unbounded entry
+    double max_median = 1.0;       // median bound / E over the finite checks
+};
+
 BoundParams scene_defaults() {
     BoundParams p;  // alpha 2, sigma 1e-4, min_box 1e-4, tolerance 0.5
     return p;
@@ -79,13 +113,16 @@ double quantile(std::vector<double> v, double q) {
     return v[k];
 }
 
-Outcome run_case(const MeshCase& mc) {
+Outcome run_case(const MeshCase& mc, const Limits& limits) {
     const auto t0 = std::chrono::steady_clock::now();
     Outcome out;
     auto mesh = scene::load_obj(k_meshes / mc.file);
-    EXPECT_TRUE(mesh.has_value()) << mc.file;
-    if (!mesh)
+    if (!mesh) {
+        ADD_FAILURE() << mc.label << ": the vendored test mesh " << (k_meshes / mc.file)
+                      << " (tests/data/meshes) is missing or does not load: "
+                      << mesh.error().message;
         return out;
+    }
     std::vector<ct::TriangleRef> refs = ct::triangle_refs(*mesh, 0);
     if (mc.subset > 0 && mc.subset < refs.size()) {
         std::mt19937_64 rng(mc.seed * 7919 + 17);
@@ -179,6 +216,7 @@ Outcome run_case(const MeshCase& mc) {
                                           : std::to_string(it->second));
         }
     }
+    const std::size_t finite = ratios.size();
     out.median = quantile(ratios, 0.5);
     out.p99 = quantile(ratios, 0.99);
     out.seconds =
@@ -190,9 +228,27 @@ Outcome run_case(const MeshCase& mc) {
         mc.label.c_str(), mc.res, mc.params.min_box, out.triangles, out.drawn,
         out.admissible, out.unreliable, out.checked, out.violations, out.missing,
         out.on_unbounded, out.median, out.p99, out.nodes, out.max_nodes, out.seconds);
+    const double unbounded_fraction =
+        out.checked == 0 ? 1.0
+                         : static_cast<double>(out.on_unbounded) / static_cast<double>(out.checked);
+    std::printf("[bounds] %-26s limits: checked %zu >= %zu, on_unbounded %.2f %% <= %.0f %%, "
+                "median %.3g <= %.3g\n",
+                mc.label.c_str(), out.checked, limits.min_checked, 100.0 * unbounded_fraction,
+                100.0 * limits.max_unbounded, out.median, limits.max_median);
     std::fflush(stdout);
     EXPECT_EQ(out.violations, 0u) << mc.label;
     EXPECT_EQ(out.bad_values, 0u) << mc.label << ": NaN, negative or +inf bounds";
+    EXPECT_GE(out.checked, limits.min_checked)
+        << mc.label << ": too few admissible paths checked (" << out.admissible
+        << " admissible of " << out.drawn << " drawn, " << out.unreliable << " unreliable, "
+        << out.missing << " missing)";
+    EXPECT_LE(unbounded_fraction, limits.max_unbounded)
+        << mc.label << ": " << out.on_unbounded << " of " << out.checked
+        << " checks landed on unbounded entries";
+    EXPECT_GT(finite, 0u) << mc.label << ": no check landed on a finite bound";
+    EXPECT_LE(out.median, limits.max_median)
+        << mc.label << ": the median bound / E over " << finite
+        << " finite checks is too loose";
     return out;
 }
 
@@ -235,71 +291,84 @@ using scene::Chain;
 
 TEST(MeshConservativeness, PlaneLow) {
     run_case(make("plane_low R", "plane_low.obj", Chain::R, 1.5, Vec3(0.3, -0.5, 1.5),
-                  k_front_wall, 512, scene_defaults(), 0, 100000, 11));
+                  k_front_wall, 512, scene_defaults(), 0, 100000, 11),
+             Limits{90000, 0.10, 2.0});
 }
 
 TEST(MeshConservativeness, Plane) {
     run_case(make("plane R", "plane.obj", Chain::R, 1.5, Vec3(0.3, 0.2, 1.5), k_front_wall,
-                  512, scene_defaults(), 0, 100000, 12));
+                  512, scene_defaults(), 0, 100000, 12),
+             Limits{85000, 0.03, 2.0});
 }
 
 TEST(MeshConservativeness, Plane1kSceneDefaults) {
     run_case(make("plane1k R (res 512)", "plane1k.obj", Chain::R, 1.5, Vec3(3, 1, 4),
-                  k_plane_floor, 512, scene_defaults(), 300, 150000, 13));
+                  k_plane_floor, 512, scene_defaults(), 300, 150000, 13),
+             Limits{67000, 0.07, 2.0});
 }
 
 TEST(MeshConservativeness, Plane7k) {
     run_case(make("plane7k R", "plane7k.obj", Chain::R, 1.5, Vec3(3, 1, 4), k_plane_floor,
-                  128, cheap(), 600, 150000, 14));
+                  128, cheap(), 600, 150000, 14),
+             Limits{72000, 0.04, 2.0});
 }
 
 TEST(MeshConservativeness, SlabGlass) {
     run_case(make("slab T 1.5", "slab.obj", Chain::T, 1.5, Vec3(1, 2, -2),
                   quad(Vec3(-4, -0.25, -4), Vec3(8, 0, 0), Vec3(0, 0, 8)), 128, cheap(), 120,
-                  100000, 15));
+                  100000, 15),
+             Limits{47000, 0.10, 2.0});
 }
 
 TEST(MeshConservativeness, Ball80Glass) {
     run_case(make("ball80 T 1.5", "ball80.obj", Chain::T, 1.5, Vec3(1.5, 3, -1),
-                  k_sphere_floor, 128, cheap(), 0, 100000, 16));
+                  k_sphere_floor, 128, cheap(), 0, 100000, 16),
+             Limits{50000, 0.70, 5.0});
 }
 
 TEST(MeshConservativeness, Ball80Mirror) {
     run_case(make("ball80 R", "ball80.obj", Chain::R, 1.5, Vec3(3, 1, -1), k_sphere_floor, 128,
-                  cheap(), 0, 400000, 17));
+                  cheap(), 0, 400000, 17),
+             Limits{50000, 0.01, 2.0});
 }
 
 TEST(MeshConservativeness, Ball320Glass) {
     run_case(make("ball320 T 1.5", "ball320.obj", Chain::T, 1.5, Vec3(1.5, 3, -1),
-                  k_sphere_floor, 128, cheap(), 100, 100000, 18));
+                  k_sphere_floor, 128, cheap(), 100, 100000, 18),
+             Limits{47000, 0.55, 3.5});
 }
 
 TEST(MeshConservativeness, Ball320Mirror) {
     run_case(make("ball320 R", "ball320.obj", Chain::R, 1.5, Vec3(3, 1, -1), k_sphere_floor,
-                  128, cheap(), 120, 400000, 19));
+                  128, cheap(), 120, 400000, 19),
+             Limits{42000, 0.01, 2.0});
 }
 
 TEST(MeshConservativeness, StdsphereGlass) {
     run_case(make("stdsphere T 1.5", "stdsphere.obj", Chain::T, 1.5, Vec3(1.5, 3, -1),
-                  k_sphere_floor, 128, cheap(), 100, 100000, 20));
+                  k_sphere_floor, 128, cheap(), 100, 100000, 20),
+             Limits{61000, 0.15, 2.0});
 }
 
 TEST(MeshConservativeness, Pool4kWater) {
     run_case(make("pool4k T 1.33", "pool4k.obj", Chain::T, 1.33, Vec3(-2, 3, 4),
-                  k_pool_bottom, 128, cheap(), 200, 100000, 21));
+                  k_pool_bottom, 128, cheap(), 200, 100000, 21),
+             Limits{90000, 0.06, 1.6});
 }
 
 // The bounder has no facing test: the same pool with the receiver's (u, v) axes swapped
 // (normal now -y, away from the light) must be covered just as well.
 TEST(MeshConservativeness, Pool4kWaterFlippedReceiver) {
     run_case(make("pool4k T 1.33 flipped uv", "pool4k.obj", Chain::T, 1.33, Vec3(-2, 3, 4),
-                  k_pool_bottom_flipped, 128, cheap(), 200, 100000, 21));
+                  k_pool_bottom_flipped, 128, cheap(), 200, 100000, 21),
+             Limits{90000, 0.06, 1.6});
 }
 
 TEST(MeshConservativeness, Bunny200Mirror) {
     run_case(make("bunny200 R", "bunny200.obj", Chain::R, 1.5, Vec3(2, 1.5, 1),
                   quad(Vec3(-2.5, -1, 3), Vec3(0, 0, -6), Vec3(0, 4, 0)), 128, cheap(), 0,
-                  400000, 22));
+                  400000, 22),
+             Limits{34000, 0.04, 2.5});
 }
 
 }  // namespace
