@@ -5,5 +5,6 @@ caustics_add_unit_test(unit_table_tests
   rounding_test.cpp
   table_builder_test.cpp
   table_csv_test.cpp
+  table_format_v1_test.cpp
   table_io_test.cpp
   tuple_space_test.cpp)
