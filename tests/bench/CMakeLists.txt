@@ -8,6 +8,16 @@ add_test(NAME bounds_bench_smoke
           --samples 2000 --threads 1,2)
 set_tests_properties(bounds_bench_smoke PROPERTIES LABELS "bench;smoke")
 
+# Throughput of the exact path solver (solve_paths) on the Plane scene; the unit test
+# SpecularSolveCases.Plane1kTracedTargetsAreFound checks the same loop's results.
+add_executable(caustics-solve-throughput solve_throughput_bench.cpp)
+target_link_libraries(caustics-solve-throughput PRIVATE caustics_test_support caustics_warnings)
+# Smoke test: two targets, one repetition; exit 0 means every traced path was found
+# again (no timing asserted).
+add_test(NAME solve_throughput_smoke
+  COMMAND caustics-solve-throughput ${CAUSTICS_TEST_MESHES_DIR}/plane1k.obj --targets 2 --reps 1)
+set_tests_properties(solve_throughput_smoke PROPERTIES LABELS "bench;smoke")
+
 # Exact-solver calls of a render (caustics-render --record-solves), replayed and timed on
 # one thread per chain, found / none (issue 10). Smoke test: record a tiny render, replay.
 add_executable(caustics-solve-bench solve_bench.cpp)
