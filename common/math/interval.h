@@ -121,6 +121,14 @@ inline Interval operator-(const Interval& a, const Interval& b) {
 
 inline Interval operator*(const Interval& a, const Interval& b) {
     if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    // Fast path: the four plain products. One is NaN only for 0 * inf (the sum is NaN
+    // then, or for inf - inf); those cases take the 0 * inf = 0 convention below. The
+    // sign of a zero product does not matter: widen maps -0 and +0 alike.
+    const double p0 = a.lower() * b.lower(), p1 = a.lower() * b.upper();
+    const double p2 = a.upper() * b.lower(), p3 = a.upper() * b.upper();
+    if (!std::isnan(p0 + p1 + p2 + p3))
+        return interval_detail::widen(std::min(std::min(p0, p1), std::min(p2, p3)),
+                                      std::max(std::max(p0, p1), std::max(p2, p3)));
     using interval_detail::mul0;
     const double p[4] = {mul0(a.lower(), b.lower()), mul0(a.lower(), b.upper()),
                          mul0(a.upper(), b.lower()), mul0(a.upper(), b.upper())};
@@ -155,8 +163,16 @@ inline Interval operator+(const Interval& a, double b) { return a + Interval(b);
 inline Interval operator+(double a, const Interval& b) { return Interval(a) + b; }
 inline Interval operator-(const Interval& a, double b) { return a - Interval(b); }
 inline Interval operator-(double a, const Interval& b) { return Interval(a) - b; }
-inline Interval operator*(const Interval& a, double b) { return a * Interval(b); }
-inline Interval operator*(double a, const Interval& b) { return Interval(a) * b; }
+// a * [b, b]: rounding is monotone, so the ends are a.lower() b and a.upper() b (in
+// that order for b > 0); b = 0 gives [0, 0] (0 * inf = 0), a NaN b the empty set.
+inline Interval operator*(const Interval& a, double b) {
+    if (a.is_empty() || std::isnan(b)) return Interval::empty_set();
+    if (b == 0.0) return interval_detail::widen(0.0, 0.0);
+    if (std::isinf(b)) return a * Interval(b);  // 0 * inf = 0 in the interval product
+    return b > 0.0 ? interval_detail::widen(a.lower() * b, a.upper() * b)
+                   : interval_detail::widen(a.upper() * b, a.lower() * b);
+}
+inline Interval operator*(double a, const Interval& b) { return b * a; }
 inline Interval operator/(const Interval& a, double b) { return a / Interval(b); }
 inline Interval operator/(double a, const Interval& b) { return Interval(a) / b; }
 

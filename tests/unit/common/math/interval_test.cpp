@@ -133,3 +133,62 @@ TEST(Interval, NextUpDownMatchNextafter) {
 
 }  // namespace
 }  // namespace caustics::math
+
+namespace caustics::math {
+namespace {
+
+// The product as first written (every product with the 0 * inf = 0 convention, then
+// min / max, then one ulp outward): the reference the fast paths of operator* must
+// reproduce bit for bit.
+Interval reference_product(const Interval& a, const Interval& b) {
+    if (a.is_empty() || b.is_empty()) return Interval::empty_set();
+    auto mul0 = [](double x, double y) { return (x == 0.0 || y == 0.0) ? 0.0 : x * y; };
+    const double p[4] = {mul0(a.lower(), b.lower()), mul0(a.lower(), b.upper()),
+                         mul0(a.upper(), b.lower()), mul0(a.upper(), b.upper())};
+    return {next_down(std::min({p[0], p[1], p[2], p[3]})),
+            next_up(std::max({p[0], p[1], p[2], p[3]}))};
+}
+
+bool same_bits(const Interval& x, const Interval& y) {
+    return std::bit_cast<std::uint64_t>(x.lower()) == std::bit_cast<std::uint64_t>(y.lower()) &&
+           std::bit_cast<std::uint64_t>(x.upper()) == std::bit_cast<std::uint64_t>(y.upper());
+}
+
+// Endpoints drawn from finite values and the special ones (+-0, +-inf, NaN, extremes).
+double endpoint(std::mt19937_64& rng) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double specials[] = {0.0, -0.0, inf, -inf, std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::max(),
+                               std::numeric_limits<double>::denorm_min(), 1.0, -1.0};
+    std::uniform_int_distribution<int> pick(0, 14);
+    const int k = pick(rng);
+    return k < 9 ? specials[k] : random_value(rng);
+}
+
+TEST(Interval, FastProductsMatchTheReferenceBitForBit) {
+    std::mt19937_64 rng(20261221);
+    for (int i = 0; i < 200000; ++i) {
+        double a0 = endpoint(rng), a1 = endpoint(rng), b0 = endpoint(rng), b1 = endpoint(rng);
+        if (i % 4 != 0) {  // mostly ordered (non-empty) intervals
+            if (a0 > a1) std::swap(a0, a1);
+            if (b0 > b1) std::swap(b0, b1);
+        }
+        const Interval a(a0, a1), b(b0, b1);
+        const Interval ref = reference_product(a, b);
+        const Interval got = a * b;
+        ASSERT_TRUE(same_bits(got, ref) || (got.is_empty() && ref.is_empty()))
+            << "[" << a0 << ", " << a1 << "] * [" << b0 << ", " << b1 << "]: got ["
+            << got.lower() << ", " << got.upper() << "], reference [" << ref.lower() << ", "
+            << ref.upper() << "]";
+        // The scalar forms against the product with the point interval.
+        const Interval scalar_ref = reference_product(a, Interval(b0));
+        const Interval right = a * b0, left = b0 * a;
+        ASSERT_TRUE(same_bits(right, scalar_ref) || (right.is_empty() && scalar_ref.is_empty()))
+            << "[" << a0 << ", " << a1 << "] * " << b0 << ": got [" << right.lower() << ", "
+            << right.upper() << "]";
+        ASSERT_TRUE(same_bits(left, right) || (left.is_empty() && right.is_empty()));
+    }
+}
+
+}  // namespace
+}  // namespace caustics::math
