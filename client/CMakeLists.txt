@@ -5,9 +5,10 @@ add_subdirectory(render)
 add_subdirectory(net)
 
 # The flag loop and usage-error reporting shared by the three tools (cli/cli_args.h).
-add_library(caustics_cli_args STATIC cli/cli_args.cpp)
+# With the output checks of cli/cli_outputs.h (same file, writability) they all run.
+add_library(caustics_cli_args STATIC cli/cli_args.cpp cli/cli_outputs.cpp)
 target_include_directories(caustics_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(caustics_cli_args PRIVATE caustics_warnings)
+target_link_libraries(caustics_cli_args PUBLIC caustics_common PRIVATE caustics_warnings)
 
 add_executable(caustics-bounds cli/bounds_main.cpp cli/scene_summary.cpp
   cli/bounds_report.cpp)
@@ -36,4 +37,5 @@ target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VE
 
 # caustics-merge: sums the tile EXRs of one render into the frame (README "Tiles").
 add_executable(caustics-merge cli/merge_main.cpp)
-target_link_libraries(caustics-merge PRIVATE caustics_image caustics_warnings)
+target_link_libraries(caustics-merge PRIVATE caustics_cli_args caustics_image
+  caustics_warnings)

@@ -6,17 +6,16 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <vector>
-
-#include <unistd.h>
 
 #include "client/cli/bounds_report.h"
 #include "client/cli/cli_args.h"
+#include "client/cli/cli_outputs.h"
 #include "client/cli/scene_summary.h"
 #include "common/bounds/table_compute.h"
 #include "common/scene/scene.h"
 #include "common/table/table_csv.h"
+#include "common/util/output_files.h"
 
 namespace {
 
@@ -91,8 +90,7 @@ Options parse_options(int argc, char** argv) {
 // Writes the CSV to a temporary file next to `path`, then renames it into place, so a
 // failure never leaves a partial file behind.
 bool write_csv_file(const std::string& path, const std::vector<caustics::table::Table>& tables) {
-    // A name no user file is likely to have: OUT.csv.tmp.<pid>.
-    const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+    const std::string temporary = caustics::temp_path_next_to(path).string();
     {
         std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
         if (!out) {
@@ -113,13 +111,9 @@ bool write_csv_file(const std::string& path, const std::vector<caustics::table::
             return false;
         }
     }
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        std::fprintf(stderr, "caustics-bounds: error: %s: %s\n", path.c_str(),
-                     ec.message().c_str());
+    if (auto replaced = caustics::replace_file(temporary, path); !replaced) {
+        std::fprintf(stderr, "caustics-bounds: error: %s\n",
+                     replaced.error().message.c_str());
         return false;
     }
     return true;
@@ -140,6 +134,19 @@ int main(int argc, char** argv) {
         std::fputs(caustics::cli::describe_keys(*scene).c_str(), stdout);
     if (options.analyze)
         return 0;
+    // Before the computation: the CSV overwrites neither the scene nor a mesh (exit 2),
+    // and its folder is writable.
+    std::vector<caustics::NamedPath> inputs = {{"the scene", options.scene_path}};
+    for (std::size_t o = 0; o < scene->objects.size(); ++o)
+        if (scene->objects[o].kind == caustics::scene::ObjectKind::mesh)
+            inputs.push_back({"the mesh of objects[" + std::to_string(o) + "]",
+                              scene->objects[o].mesh_path});
+    if (auto ok = caustics::cli::check_outputs("caustics-bounds", inputs,
+                                               {{"--csv", *options.csv_path}});
+        !ok) {
+        std::fprintf(stderr, "caustics-bounds: error: %s\n", ok.error().message.c_str());
+        return 1;
+    }
     caustics::bounds::ComputeOptions compute;
     compute.threads = options.threads.value_or(0);
     compute.progress = !options.quiet;

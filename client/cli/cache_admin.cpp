@@ -10,6 +10,7 @@
 #include "client/cli/cache_format.h"
 #include "client/cli/cache_json.h"
 #include "common/table/table_csv.h"
+#include "common/util/output_files.h"
 
 namespace caustics::cli {
 namespace {
@@ -27,7 +28,7 @@ std::string describe_row(const store::TableRecord& t, std::int64_t now) {
 
 // Writes `table` as CSV to a temporary file next to `path`, then renames it into place.
 Result<void> write_csv_file(const std::string& path, const table::Table& table) {
-    const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+    const std::string temporary = temp_path_next_to(path).string();
     {
         std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
         if (!file)
@@ -40,14 +41,7 @@ Result<void> write_csv_file(const std::string& path, const table::Table& table) 
             return fail(ErrorCode::io_error, temporary + ": write failed");
         }
     }
-    std::error_code ec;
-    std::filesystem::rename(temporary, path, ec);
-    if (ec) {
-        std::error_code ignored;
-        std::filesystem::remove(temporary, ignored);
-        return fail(ErrorCode::io_error, path + ": " + ec.message());
-    }
-    return {};
+    return replace_file(temporary, path);
 }
 
 }  // namespace

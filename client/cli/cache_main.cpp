@@ -6,12 +6,14 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "client/cli/cache_backend.h"
 #include "client/cli/cache_commands.h"
 #include "client/cli/cache_format.h"
 #include "client/cli/cache_server_meshes.h"
 #include "client/cli/cli_args.h"
+#include "client/cli/cli_outputs.h"
 #include "server/config/token_file.h"
 
 namespace {
@@ -149,6 +151,19 @@ int main(int argc, char** argv) {
     const auto& command = options.command;
     // Offline, only a real eviction opens the file writable.
     const bool writable = command.name == "evict" && !command.dry_run;
+    if (command.csv) {  // export: the CSV must not replace the DB or the token file
+        std::vector<caustics::NamedPath> inputs;
+        if (options.db)
+            inputs.push_back({"--db", *options.db});
+        if (options.token_file)
+            inputs.push_back({"--token-file", *options.token_file});
+        if (auto ok = caustics::cli::check_outputs("caustics-cache", inputs,
+                                                   {{"--csv", *command.csv}});
+            !ok) {
+            std::fprintf(stderr, "caustics-cache: error: %s\n", ok.error().message.c_str());
+            return 1;
+        }
+    }
     std::string token;
     if (options.token_file) {
         auto read = caustics::config::read_token_file(*options.token_file);

@@ -6,12 +6,13 @@
 // hash, table keys, mode, gamma, seed, spp) and an incomplete or repeated set of tiles.
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <set>
 #include <string>
 #include <vector>
 
+#include "client/cli/cli_outputs.h"
 #include "client/image/exr_io.h"
+#include "common/util/output_files.h"
 
 namespace {
 
@@ -97,44 +98,53 @@ int main(int argc, char** argv) {
     if (out.empty() || parts.empty())
         return fail("need --out FRAME.exr and at least one PART.exr (see caustics-merge --help)", 2);
 
-    std::vector<ExrImage> images;
-    for (const std::string& path : parts) {
-        auto exr = caustics::image::read_exr(path);
-        if (!exr) return fail(exr.error().message);
-        images.push_back(std::move(*exr));
-    }
-    const ExrImage& first = images[0];
-    const auto count = static_cast<long>(number_of(first.attributes, "tile_count", -1));
+    // Before reading: --out is none of the parts (exit 2) and can be written.
+    std::vector<caustics::NamedPath> inputs;
+    for (const std::string& path : parts)
+        inputs.push_back({"part", path});
+    if (auto ok = caustics::cli::check_outputs("caustics-merge", inputs, {{"--out", out}}); !ok)
+        return fail(ok.error().message);
+
+    // One part in memory at a time besides the frame (a frame of N parts needs two
+    // images, not N + 1).
+    auto first_read = caustics::image::read_exr(parts[0]);
+    if (!first_read) return fail(first_read.error().message);
+    ExrImage frame = std::move(*first_read);
+    const ExrAttributes first = frame.attributes;
+    const auto count = static_cast<long>(number_of(first, "tile_count", -1));
     if (count != static_cast<long>(parts.size()))
         return fail(parts[0] + " is a part of " + std::to_string(count) + " tiles, but " +
                     std::to_string(parts.size()) + " part(s) were given");
     std::set<long> seen;
-    for (std::size_t p = 0; p < images.size(); ++p) {
-        const ExrImage& im = images[p];
-        if (im.rgb.width != first.rgb.width || im.rgb.height != first.rgb.height ||
-            im.aovs.size() != first.aovs.size())
+    double render_seconds = 0;
+    for (std::size_t p = 0; p < parts.size(); ++p) {
+        ExrImage read;
+        if (p > 0) {
+            auto exr = caustics::image::read_exr(parts[p]);
+            if (!exr) return fail(exr.error().message);
+            read = std::move(*exr);
+        }
+        const ExrImage& im = p == 0 ? frame : read;
+        if (im.rgb.width != frame.rgb.width || im.rgb.height != frame.rgb.height ||
+            im.aovs.size() != frame.aovs.size())
             return fail(parts[p] + ": size or layers differ from " + parts[0]);
         for (std::size_t a = 0; a < im.aovs.size(); ++a)
-            if (im.aovs[a].first != first.aovs[a].first)
+            if (im.aovs[a].first != frame.aovs[a].first)
                 return fail(parts[p] + ": layer '" + im.aovs[a].first + "' is not in " + parts[0]);
         for (const char* name : k_same)
-            if (text_of(im.attributes, name) != text_of(first.attributes, name))
+            if (text_of(im.attributes, name) != text_of(first, name))
                 return fail(parts[p] + ": " + name + " " + text_of(im.attributes, name) +
-                            " differs from " + parts[0] + "'s " +
-                            text_of(first.attributes, name) + " (not one render)");
+                            " differs from " + parts[0] + "'s " + text_of(first, name) +
+                            " (not one render)");
         const auto index = static_cast<long>(number_of(im.attributes, "tile_index", -1));
         if (index < 0 || index >= count || !seen.insert(index).second)
             return fail(parts[p] + ": tile index " + std::to_string(index) +
                         " is out of range or repeated");
-    }
-
-    ExrImage frame = first;
-    double render_seconds = number_of(first.attributes, "render_seconds", 0);
-    for (std::size_t p = 1; p < images.size(); ++p) {
-        add_into(&frame.rgb, images[p].rgb);
+        render_seconds += number_of(im.attributes, "render_seconds", 0);
+        if (p == 0) continue;
+        add_into(&frame.rgb, read.rgb);
         for (std::size_t a = 0; a < frame.aovs.size(); ++a)
-            add_into(&frame.aovs[a].second, images[p].aovs[a].second);
-        render_seconds += number_of(images[p].attributes, "render_seconds", 0);
+            add_into(&frame.aovs[a].second, read.aovs[a].second);
     }
     set_string(&frame.attributes, "tile", "0/1");
     set_number(&frame.attributes, "tile_index", 0);

@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // caustics-render: renders a scene's caustics with the bound tables and writes EXR
 // (CONTRACT.md). Tables come from acquire_tables (render_tables.h).
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "client/cli/cli_outputs.h"
 #include "client/cli/render_options.h"
 #include "client/cli/render_output.h"
 #include "client/cli/render_tables.h"
@@ -15,8 +17,10 @@
 #include "client/render/embree_scene.h"
 #include "client/render/integrator.h"
 #include "client/render/light_tracer.h"
+#include "client/net/embedded.h"
 #include "client/render/renderer.h"
 #include "common/scene/scene.h"
+#include "common/util/output_files.h"
 #include "common/util/parallel.h"
 
 namespace {
@@ -31,13 +35,35 @@ int error(const std::string& message) {
     return 1;
 }
 
-// Returns an error message when the folder `path` would be written to does not exist.
-std::optional<std::string> missing_folder(const std::string& flag, const std::string& path) {
-    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-    std::error_code ec;
-    if (parent.empty() || std::filesystem::is_directory(parent, ec))
-        return std::nullopt;
-    return flag + " " + path + ": folder " + parent.string() + " does not exist";
+// The files the render reads and writes, for the output checks (cli_outputs.h).
+struct RenderFiles {
+    std::vector<NamedPath> inputs;
+    std::vector<NamedPath> outputs;  // the EXRs, then the preview
+};
+
+RenderFiles files_of(const cli::RenderOptions& options, const scene::Scene& scene) {
+    RenderFiles f;
+    f.inputs.push_back({"the scene", options.scene_path});
+    for (std::size_t o = 0; o < scene.objects.size(); ++o)
+        if (scene.objects[o].kind == scene::ObjectKind::mesh)
+            f.inputs.push_back({"the mesh of objects[" + std::to_string(o) + "]",
+                                scene.objects[o].mesh_path});
+    if (options.server && options.server->token_file)
+        f.inputs.push_back({"--token-file", *options.server->token_file});
+    if (!options.server && options.mode != render::RenderMode::lighttrace) {
+        if (options.cache_db)
+            f.inputs.push_back({"--cache-db", *options.cache_db});
+        else if (auto db = net::default_cache_db())
+            f.inputs.push_back({"the cache DB", *db});
+    }
+    const std::size_t films = options.irradiance_map ? scene.receivers.size() : 1;
+    for (std::size_t k = 0; k < films; ++k)
+        f.outputs.push_back({"--out", options.irradiance_map
+                                          ? cli::map_output_path(options.out_path, k, films)
+                                          : options.out_path});
+    if (options.preview_path)
+        f.outputs.push_back({"--preview", *options.preview_path});
+    return f;
 }
 
 void print_stats(const render::RenderResult& r) {
@@ -62,12 +88,6 @@ void print_stats(const render::RenderResult& r) {
 
 int main(int argc, char** argv) {
     const cli::RenderOptions options = cli::parse_render_options(argc, argv);
-    for (const auto& [flag, path] :
-         {std::pair{std::string("--out"), options.out_path},
-          std::pair{std::string("--preview"), options.preview_path.value_or("")}})
-        if (!path.empty())
-            if (auto missing = missing_folder(flag, path))
-                return error(*missing);
     auto scene = scene::load_scene(options.scene_path);
     if (!scene)
         return error(scene.error().message);
@@ -86,6 +106,21 @@ int main(int argc, char** argv) {
     } else if (scene->receivers.empty()) {
         return error(scene->display_name + ": --irradiance-map needs a receiver");
     }
+    if (options.irradiance_map) {  // the maps' memory, as a camera image's (scene.h)
+        const std::int64_t res = scene->caustics.grid_resolution;
+        const auto cells = static_cast<std::int64_t>(scene->receivers.size()) * res * res;
+        if (cells > scene::k_max_image_pixels)
+            return error(scene->display_name + ": caustics.grid_resolution: --irradiance-map " +
+                         "needs " + std::to_string(scene->receivers.size()) +
+                         " receiver(s) x " + std::to_string(res) + "^2 = " +
+                         std::to_string(cells) + " cells, over the limit of " +
+                         std::to_string(scene::k_max_image_pixels) +
+                         " (2^25, about 5 GiB of render memory)");
+    }
+    // Before any work: no output overwrites an input (exit 2), each can be written.
+    const RenderFiles files = files_of(options, *scene);
+    if (auto ok = cli::check_outputs("caustics-render", files.inputs, files.outputs); !ok)
+        return error(ok.error().message);
     if (!options.quiet)
         std::fputs(cli::summarize_scene(*scene).c_str(), stdout);
     const int threads = options.threads.value_or(default_thread_count());
@@ -153,28 +188,28 @@ int main(int argc, char** argv) {
     provenance.precompute_seconds = tables.seconds;
     provenance.gamma =
         options.mode == render::RenderMode::bounded ? integrator_options.gamma.value : 0.0;
-    std::vector<std::string> written;
+    // Every output is written to a temporary first and renamed only when all are done, so
+    // a failure (e.g. of the preview) leaves none of them behind.
+    StagedFiles staged;
     for (std::size_t f = 0; f < result->films.size(); ++f) {
         const int receiver = options.irradiance_map ? static_cast<int>(f) : -1;
-        const std::string path =
-            options.irradiance_map
-                ? cli::map_output_path(options.out_path, f, result->films.size())
-                : options.out_path;
+        const std::filesystem::path& path = files.outputs[f].path;
         const auto attributes = cli::render_attributes(options, settings, *result,
                                                        result->films[f], provenance, receiver);
-        if (auto w = cli::write_film(path, result->films[f], attributes); !w) {
-            for (const std::string& done : written)  // no partial set of maps
-                std::filesystem::remove(done);
-            return error(w.error().message);
-        }
-        written.push_back(path);
+        auto tmp = cli::stage_film(path, result->films[f], attributes);
+        if (!tmp)
+            return error(tmp.error().message);
+        staged.add(*tmp, path);
     }
     if (options.preview_path) {
-        if (auto w = image::write_png_preview(*options.preview_path, result->films[0].mean,
-                                              options.exposure);
-            !w)
-            return error(w.error().message);
+        auto tmp = image::stage_png_preview(*options.preview_path, result->films[0].mean,
+                                            options.exposure);
+        if (!tmp)
+            return error(tmp.error().message);
+        staged.add(*tmp, *options.preview_path);
     }
+    if (auto committed = staged.commit(); !committed)
+        return error(committed.error().message);
     if (options.stats)
         print_stats(*result);
     if (!options.quiet) {
@@ -184,10 +219,8 @@ int main(int argc, char** argv) {
             std::printf(", gamma %s %g", cli::gamma_mode_name(options.gamma_mode),
                         integrator_options.gamma.value);
         std::printf("); precompute %.2f s\n", tables.seconds);
-        for (const std::string& path : written)
-            std::printf("wrote %s\n", path.c_str());
-        if (options.preview_path)
-            std::printf("wrote %s\n", options.preview_path->c_str());
+        for (const NamedPath& out : files.outputs)
+            std::printf("wrote %s\n", out.path.c_str());
     }
     return 0;
 }

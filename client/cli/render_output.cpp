@@ -101,13 +101,23 @@ image::ExrAttributes render_attributes(const RenderOptions& options,
     return a;
 }
 
-Result<void> write_film(const std::string& path, const render::FilmResult& film,
-                        const image::ExrAttributes& attributes) {
+namespace {
+
+std::vector<std::pair<std::string, const image::Image*>> aovs_of(
+    const render::FilmResult& film) {
     std::vector<std::pair<std::string, const image::Image*>> aovs;
     if (film.caustic.width > 0)
         aovs.emplace_back("caustic", &film.caustic);
     aovs.emplace_back("variance", &film.variance);
-    return image::write_exr(path, film.mean, aovs, attributes);
+    return aovs;
+}
+
+}  // namespace
+
+Result<std::filesystem::path> stage_film(const std::filesystem::path& path,
+                                         const render::FilmResult& film,
+                                         const image::ExrAttributes& attributes) {
+    return image::stage_exr(path, film.mean, aovs_of(film), attributes);
 }
 
 }  // namespace caustics::cli

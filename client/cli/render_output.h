@@ -57,8 +57,10 @@ image::ExrAttributes render_attributes(const RenderOptions& options,
                                        int receiver);
 
 // Writes the EXR of `film` (RGB = film.mean; AOVs "caustic" for camera images and
-// "variance") with the attributes. Fails (io_error) naming the path.
-Result<void> write_film(const std::string& path, const render::FilmResult& film,
-                        const image::ExrAttributes& attributes);
+// "variance") with the attributes to a temporary file next to `path` (image::stage_exr)
+// and returns it, for StagedFiles to rename. Fails (io_error) naming the path.
+Result<std::filesystem::path> stage_film(const std::filesystem::path& path,
+                                         const render::FilmResult& film,
+                                         const image::ExrAttributes& attributes);
 
 }  // namespace caustics::cli

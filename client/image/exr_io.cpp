@@ -3,7 +3,6 @@
 #include "client/image/exr_io.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
@@ -14,7 +13,6 @@
 #include <set>
 #include <system_error>
 
-#include <unistd.h>
 #include <zlib.h>
 
 #include <ImfChannelList.h>
@@ -25,6 +23,8 @@
 #include <ImfOutputFile.h>
 #include <ImfStdIO.h>
 #include <ImfStringAttribute.h>
+
+#include "common/util/output_files.h"
 
 namespace caustics::image {
 namespace {
@@ -67,26 +67,6 @@ bool consistent(const Image& image) {
            image.rgb.size() == pixels * 3;
 }
 
-// A temp path next to `path`, unique within this process and across processes.
-fs::path temp_path_for(const fs::path& path) {
-    static std::atomic<std::uint64_t> counter{0};
-    fs::path tmp = path;
-    tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-    return tmp;
-}
-
-// Renames the finished temp file over `path`; removes it on failure.
-Result<void> commit(const fs::path& tmp, const fs::path& path) {
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        return fail(ErrorCode::io_error,
-                    "cannot write " + quoted(path) + ": rename failed: " + ec.message());
-    }
-    return {};
-}
-
 void discard(const fs::path& tmp) {
     std::error_code ec;
     fs::remove(tmp, ec);
@@ -106,9 +86,9 @@ Imf::Slice slice_of(const float* pixels, int width, int height) {
 
 } // namespace
 
-Result<void> write_exr(const fs::path& path, const Image& rgb,
-                       const std::vector<std::pair<std::string, const Image*>>& aovs,
-                       const ExrAttributes& attributes) {
+Result<fs::path> stage_exr(const fs::path& path, const Image& rgb,
+                           const std::vector<std::pair<std::string, const Image*>>& aovs,
+                           const ExrAttributes& attributes) {
     CAUSTICS_TRY(check_target(path));
     const std::string where = "cannot write " + quoted(path) + ": ";
     if (!consistent(rgb))
@@ -141,7 +121,7 @@ Result<void> write_exr(const fs::path& path, const Image& rgb,
     for (const auto& entry : attributes.numbers)
         CAUSTICS_TRY(check_name(entry.first));
 
-    const fs::path tmp = temp_path_for(path);
+    const fs::path tmp = temp_path_next_to(path);
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)
         return fail(ErrorCode::io_error,
@@ -187,14 +167,26 @@ Result<void> write_exr(const fs::path& path, const Image& rgb,
         discard(tmp);
         return fail(ErrorCode::io_error, where + "unknown OpenEXR error");
     }
-    return commit(tmp, path);
+    return tmp;
+}
+
+Result<void> write_exr(const fs::path& path, const Image& rgb,
+                       const std::vector<std::pair<std::string, const Image*>>& aovs,
+                       const ExrAttributes& attributes) {
+    CAUSTICS_TRY_ASSIGN(const fs::path tmp, stage_exr(path, rgb, aovs, attributes));
+    return replace_file(tmp, path);
 }
 
 Result<ExrImage> read_exr(const fs::path& path) {
     const std::string where = "cannot read " + quoted(path) + ": ";
     std::error_code ec;
-    if (!fs::exists(path, ec))
+    const fs::file_status status = fs::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)  // a symlink loop, EACCES, ...
+        return fail(ErrorCode::io_error, where + ec.message());
+    if (!fs::exists(status))
         return fail(ErrorCode::not_found, where + "no such file");
+    if (fs::is_directory(status))
+        return fail(ErrorCode::io_error, where + "it is a folder");
     try {
         Imf::InputFile file(path.c_str(), 1);
         const Imf::Header& header = file.header();
@@ -287,8 +279,8 @@ std::uint8_t to_srgb8(float linear, double scale) {
 
 } // namespace
 
-Result<void> write_png_preview(const fs::path& path, const Image& image,
-                               double exposure) {
+Result<fs::path> stage_png_preview(const fs::path& path, const Image& image,
+                                   double exposure) {
     CAUSTICS_TRY(check_target(path));
     const std::string where = "cannot write " + quoted(path) + ": ";
     if (!consistent(image))
@@ -322,7 +314,7 @@ Result<void> write_png_preview(const fs::path& path, const Image& image,
     put_chunk(&png, "IDAT", packed);
     put_chunk(&png, "IEND", "");
 
-    const fs::path tmp = temp_path_for(path);
+    const fs::path tmp = temp_path_next_to(path);
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out)
         return fail(ErrorCode::io_error,
@@ -333,7 +325,13 @@ Result<void> write_png_preview(const fs::path& path, const Image& image,
         discard(tmp);
         return fail(ErrorCode::io_error, where + "write failed: " + std::strerror(errno));
     }
-    return commit(tmp, path);
+    return tmp;
+}
+
+Result<void> write_png_preview(const fs::path& path, const Image& image,
+                               double exposure) {
+    CAUSTICS_TRY_ASSIGN(const fs::path tmp, stage_png_preview(path, image, exposure));
+    return replace_file(tmp, path);
 }
 
 } // namespace caustics::image

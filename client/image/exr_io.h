@@ -49,13 +49,21 @@ struct ExrImage {
 
 // Writes a scanline EXR with FLOAT channels R, G, B and <name>.R/G/B per AOV, ZIP
 // compression and the attributes. Writes `path` + ".tmp-<pid>-<n>" in the same folder
-// and renames it over `path`, so a failure leaves no partial file (and keeps an older
-// file at `path`). Fails with invalid_argument for bad sizes or names (every AOV must
-// match the RGB size; names are non-empty, unique, without '.'), with io_error naming
-// the path when writing or renaming fails. Never throws.
+// and renames it over `path` (replace_file, common/util/output_files.h: only a regular
+// file is replaced), so a failure leaves no partial file (and keeps an older file at
+// `path`). Fails with invalid_argument for bad sizes or names (every AOV must match the
+// RGB size; names are non-empty, unique, without '.'), with io_error naming the path
+// when writing or renaming fails. Never throws.
 Result<void> write_exr(const std::filesystem::path& path, const Image& rgb,
                        const std::vector<std::pair<std::string, const Image*>>& aovs,
                        const ExrAttributes& attributes);
+
+// write_exr without the rename: returns the finished temporary file next to `path`
+// (for StagedFiles, which renames several outputs together). Same checks and errors.
+Result<std::filesystem::path> stage_exr(
+    const std::filesystem::path& path, const Image& rgb,
+    const std::vector<std::pair<std::string, const Image*>>& aovs,
+    const ExrAttributes& attributes);
 
 // Reads an EXR written by write_exr or another tool (HALF/UINT channels are converted
 // to float; a missing R, G or B reads as 0; layers need at least one of .R/.G/.B).
@@ -69,5 +77,8 @@ Result<ExrImage> read_exr(const std::filesystem::path& path);
 // errors as write_exr.
 Result<void> write_png_preview(const std::filesystem::path& path, const Image& image,
                                double exposure = 0);
+// write_png_preview without the rename: returns the finished temporary file.
+Result<std::filesystem::path> stage_png_preview(const std::filesystem::path& path,
+                                                const Image& image, double exposure = 0);
 
 } // namespace caustics::image

@@ -66,7 +66,7 @@ refused_merge() {
 refused_merge incomplete "part of 3 tiles" part0.exr part1.exr
 refused_merge repeated "repeated" part0.exr part1.exr part1.exr
 refused_merge mixed "seed" part0.exr other.exr part2.exr
-refused_merge missing "missing.exr" part0.exr missing.exr part2.exr
+refused_merge missing "absent.exr" part0.exr absent.exr part2.exr
 rc=0; "$MERGE" part0.exr 2>/dev/null || rc=$?
 ((rc == 2)) && pass || fail "no --out: exit $rc, expected 2"
 
