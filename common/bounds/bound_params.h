@@ -4,6 +4,8 @@
 #pragma once
 
 #include <limits>
+#include <optional>
+#include <string>
 
 namespace caustics::bounds {
 
@@ -34,5 +36,21 @@ struct BoundParams {
     // remaining boxes become leaves with their current (conservative) bounds.
     long max_nodes_per_triangle = 2'000'000;
 };
+
+// A bound parameter that breaks its rule: the field name as in BoundParams ("alpha")
+// and the rule it breaks ("must be > 1").
+struct BoundParamProblem {
+    std::string field;
+    std::string rule;
+};
+
+// The rules of the bound parameters, in one place (issue 14, defect 7): the scene
+// parser checks "caustics.*" with it and the cache service its precompute requests
+// ("params.*"), so a scene the parser accepts is never refused by the service.
+//   alpha > 1 (the max/min ratio is >= 1: alpha <= 1 would split every box down to
+//   min_box), sigma > 0, min_box in (0, 1] (a barycentric side), tolerance >= 0,
+//   sign_split_min_area >= 0, min_irradiance_floor > 0, max_nodes_per_triangle >= 1;
+//   every value finite. Returns the first broken rule, or nullopt.
+std::optional<BoundParamProblem> check_bound_params(const BoundParams& p);
 
 }  // namespace caustics::bounds

@@ -27,22 +27,10 @@ Result<void> check_vec(const Vec3& v, const std::string& field) {
     return {};
 }
 
+// The rules are the scene parser's (bounds::check_bound_params): one rule, one place.
 Result<void> check_params(const bounds::BoundParams& p) {
-    const auto finite_or = [](double x) { return std::isfinite(x); };
-    if (!finite_or(p.alpha) || !(p.alpha > 1.0))
-        return bad("params.alpha", "must be finite and > 1");
-    if (!finite_or(p.sigma) || !(p.sigma > 0.0))
-        return bad("params.sigma", "must be finite and > 0");
-    if (!finite_or(p.min_box) || !(p.min_box > 0.0) || p.min_box > 1.0)
-        return bad("params.min_box", "must be in (0, 1]");
-    if (!finite_or(p.tolerance) || p.tolerance < 0.0)
-        return bad("params.tolerance", "must be finite and >= 0");
-    if (!finite_or(p.sign_split_min_area) || p.sign_split_min_area < 0.0)
-        return bad("params.sign_split_min_area", "must be finite and >= 0");
-    if (!finite_or(p.min_irradiance_floor) || !(p.min_irradiance_floor > 0.0))
-        return bad("params.min_irradiance_floor", "must be finite and > 0");
-    if (p.max_nodes_per_triangle < 1)
-        return bad("params.max_nodes_per_triangle", "must be >= 1");
+    if (const auto problem = bounds::check_bound_params(p))
+        return bad("params." + problem->field, problem->rule);
     return {};
 }
 
