@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/cli/cli_args.h"
 
+#include "client/cli/cli_outputs.h"
+#include "common/util/excerpt.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -36,6 +39,17 @@ const char* ArgReader::value() {
     return m_argv[++m_index];
 }
 
+namespace {
+
+// The value as typed, quoted and escaped (excerpt.h), and "(negative)" for a negative
+// number where none is allowed: "got '-5' (negative)".
+std::string got(const char* text, bool negative_allowed) {
+    return "got '" + excerpt(text) + "'" +
+           (!negative_allowed && text[0] == '-' ? " (negative)" : "");
+}
+
+}  // namespace
+
 long long ArgReader::integer(long long lo, long long hi) {
     const char* text = value();
     char* end = nullptr;
@@ -43,7 +57,7 @@ long long ArgReader::integer(long long lo, long long hi) {
     const long long parsed = std::strtoll(text, &end, 10);
     if (end == text || *end != '\0' || errno == ERANGE || parsed < lo || parsed > hi)
         usage_error(std::string(m_arg) + " expects an integer in [" + std::to_string(lo) +
-                    ", " + std::to_string(hi) + "], got '" + text + "'");
+                    ", " + std::to_string(hi) + "], " + got(text, lo < 0));
     return parsed;
 }
 
@@ -54,8 +68,8 @@ std::uint64_t ArgReader::unsigned_integer() {
     const unsigned long long parsed = std::strtoull(text, &end, 10);
     // strtoull accepts "-1" (as 2^64 - 1): a leading '-' is refused here.
     if (end == text || *end != '\0' || errno == ERANGE || text[0] == '-')
-        usage_error(std::string(m_arg) + " expects a non-negative integer, got '" + text +
-                    "'");
+        usage_error(std::string(m_arg) + " expects an integer in [0, 18446744073709551615], " +
+                    got(text, false));
     return parsed;
 }
 
@@ -70,7 +84,8 @@ double ArgReader::number(NumberSign sign) {
         const char* kind = sign == NumberSign::any            ? "a number"
                            : sign == NumberSign::non_negative ? "a non-negative number"
                                                               : "a positive number";
-        usage_error(std::string(m_arg) + " expects " + kind + ", got '" + text + "'");
+        usage_error(std::string(m_arg) + " expects " + kind + ", " +
+                    got(text, sign == NumberSign::any));
     }
     return parsed;
 }
@@ -87,13 +102,12 @@ std::size_t ArgReader::choice(std::initializer_list<std::string_view> choices) {
         names += name;
         ++index;
     }
-    usage_error(std::string(m_arg) + " expects " + names + ", got '" + std::string(text) +
-                "'");
+    usage_error(std::string(m_arg) + " expects " + names + ", got '" + excerpt(text) + "'");
 }
 
 void ArgReader::reject_unknown_option() const {
     if (m_arg.starts_with("-"))
-        usage_error("unknown option '" + std::string(m_arg) + "'");
+        usage_error("unknown option '" + excerpt(m_arg) + "'");
 }
 
 void ArgReader::take_scene(std::string& scene_path) const {
@@ -105,8 +119,7 @@ void ArgReader::take_scene(std::string& scene_path) const {
 }
 
 void ArgReader::usage_error(const std::string& message) const {
-    std::fprintf(stderr, "%s: %s\n(see %s --help)\n", m_tool, message.c_str(), m_tool);
-    std::exit(2);
+    usage_exit(m_tool, message);
 }
 
 }  // namespace caustics::cli

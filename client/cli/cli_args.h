@@ -47,7 +47,9 @@ class ArgReader {
     // "FLAG expects an integer in [LO, HI], got 'TEXT'" otherwise.
     long long integer(long long lo, long long hi);
     // Returns value() as a decimal integer in [0, 2^64 - 1]; usage error
-    // "FLAG expects a non-negative integer, got 'TEXT'" otherwise.
+    // "FLAG expects an integer in [0, 18446744073709551615], got 'TEXT'" otherwise.
+    // Every message quotes TEXT as typed (escaped, cut: common/util/excerpt.h), with
+    // " (negative)" after a negative number where the range has none.
     std::uint64_t unsigned_integer();
     // Returns value() as a finite number of the given sign; usage error "FLAG expects a
     // number", "... a non-negative number" or "... a positive number", ", got 'TEXT'".

@@ -23,7 +23,8 @@ spp, gamma, seed, timings, version, tile).
 Common options:
   --out OUT.exr        output file (with --irradiance-map and several receivers:
                        OUT.<receiver>.exr per receiver)
-  --spp N              passes of one sample per pixel (default: the scene's render.spp)
+  --spp N              passes of one sample per pixel, 1 to 16777216 (default: the
+                       scene's render.spp)
   --time-budget SEC    render whole passes while the next one is expected to end within
                        SEC seconds of rendering (precompute not counted); --spp, if
                        given, still caps the passes
@@ -37,12 +38,14 @@ Common options:
                        expected-samples: per cell, gamma such that G tuples are expected;
                        variance-target: per cell, the fewest solves whose variance proxy
                        sum B^2 (1/P - 1) is <= G (both need --gamma)
-  --seed S             random seed (default: the scene's render.seed)
-  --threads N          worker threads (default: all cores)
+  --seed S             random seed, 0 to 18446744073709551615 (2^64 - 1; default: the
+                       scene's render.seed)
+  --threads N          worker threads, 1 to 4096 (default: all cores)
   --irradiance-map     no camera: per receiver, res x res pixels, pixel (i, j) = the mean
-                       caustic irradiance (W/m^2) over cell (i, j)
+                       caustic irradiance (W/m^2) over cell (i, j); at most 2^25 cells
+                       over all receivers (as a camera image: about 5 GiB of memory)
   --preview OUT.png    also write a tone-mapped sRGB preview of the RGB image
-  --tile I/N           render only part I of N (0 <= I < N): image rows
+  --tile I/N           render only part I of N (0 <= I < N <= 999999999): image rows
                        [floor(I H / N), floor((I+1) H / N)), zero elsewhere, so the N
                        files sum to the whole image (cell rows for --irradiance-map)
 
@@ -56,9 +59,11 @@ Options for scripting or debugging:
   --require-server     fail when the cache service cannot deliver the tables, instead of
                        computing them in-process (same result, not cached)
   --exposure EV        preview exposure in stops (default 0)
-  --photons N          lighttrace photons per light per pass (default: one per pixel,
-                       or per cell for --irradiance-map)
-  --max-specular-depth N  specular bounces along camera paths (default 10)
+  --photons N          lighttrace photons per light per pass, 1 to 17592186044416
+                       (2^44: the photon streams' index; memory stays bounded, the
+                       photons are traced in chunks of 4M) (default: one per pixel, or
+                       per cell for --irradiance-map)
+  --max-specular-depth N  specular bounces along camera paths, 0 to 1000 (default 10)
   --stats              print estimator and light-tracer counters
   -q, --quiet          no scene summary and no progress bar
   -h, --help           show this help
@@ -139,15 +144,16 @@ RenderOptions parse_render_options(int argc, char** argv) {
                                                     render::RenderMode::lighttrace};
             o.mode = modes[args.choice({"bounded", "enumerate", "lighttrace"})];
         } else if (arg == "--seed") {
-            o.seed = args.unsigned_integer();
+            o.seed = args.unsigned_integer();  // [0, 2^64 - 1]
         } else if (arg == "--threads") {
             o.threads = static_cast<int>(args.integer(1, 4096));
         } else if (arg == "--tile") {
             const char* text = args.value();
             const auto tile = parse_tile(text);
             if (!tile)
-                args.usage_error(std::string("--tile expects I/N with 0 <= I < N, got '") +
-                                 text + "'");
+                args.usage_error(
+                    std::string("--tile expects I/N with 0 <= I < N <= 999999999, got '") +
+                    text + "'");
             o.tile = *tile;
             o.tiled = true;
         } else if (arg == "--irradiance-map") {
@@ -158,7 +164,7 @@ RenderOptions parse_render_options(int argc, char** argv) {
             o.exposure = args.number(NumberSign::any);
         } else if (arg == "--photons") {
             o.photons = static_cast<std::uint64_t>(
-                args.integer(1, std::numeric_limits<long long>::max()));
+                args.integer(1, static_cast<long long>(render::k_max_photons_per_pass)));
         } else if (arg == "--max-specular-depth") {
             o.max_specular_depth = static_cast<int>(args.integer(0, 1000));
         } else if (arg == "--stats") {

@@ -32,6 +32,10 @@ Result<void> validate_settings(const RenderSettings& s) {
                         std::to_string(s.tile.count) + ": need 0 <= I < N");
     if (s.tile_size < 1)
         return fail(ErrorCode::invalid_argument, "tile_size must be >= 1");
+    if (s.photons_per_pass > k_max_photons_per_pass)
+        return fail(ErrorCode::invalid_argument,
+                    "photons per pass " + std::to_string(s.photons_per_pass) +
+                        " exceed the limit of " + std::to_string(k_max_photons_per_pass));
     return {};
 }
 

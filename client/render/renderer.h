@@ -29,6 +29,10 @@ namespace caustics::render {
 
 // Photons per work item of a lighttrace pass (one SampleRng stream each).
 inline constexpr std::uint64_t k_photon_batch = 4096;
+// Most photons per light per pass (--photons): the batch index must fit the 32 bits the
+// stream key gives it (light << 32 | batch). Memory does not limit it: photon_pass
+// holds the deposits of one chunk of batches at a time (renderer_passes.h).
+inline constexpr std::uint64_t k_max_photons_per_pass = k_photon_batch << 32;  // 2^44
 // XORed into the seed of photon streams, so they never share a key with pixel streams.
 inline constexpr std::uint64_t k_photon_domain = 0x70686f746f6e73ull;  // "photons"
 

@@ -94,46 +94,56 @@ struct PhotonDeposit {
     Spectrum value{0.0};
 };
 
+// Photon batches traced at once (1024 x k_photon_batch = 4M photons): the deposits of one
+// chunk are held until it is added in, so a pass needs at most ~128 MiB of deposits
+// (32 bytes each) whatever the photon count (--photons).
+inline constexpr std::uint64_t k_photon_chunk = 1024;
+
 // Traces one lighttrace pass: `photons` per light with a covered chain, in batches of
 // k_photon_batch on all threads; `deposit` maps a landed photon to an entry (or
-// nullopt), and the deposits are added to `buffer` (3 per entry) in batch order.
+// nullopt), and the deposits are added to `buffer` (3 per entry) in batch order. The
+// batches run in chunks of k_photon_chunk (memory bounded; the order, and so the image,
+// does not depend on the chunking or the threads).
 template <typename DepositFn>
 void photon_pass(const LightTracer& lt, std::uint64_t photons,
                  const RenderSettings& s, int pass, int threads, PassProgress& progress,
                  LightTraceStats* stats, DepositFn&& deposit, std::vector<double>& buffer,
                  std::vector<double>* second_buffer) {
-    struct Batch {
-        std::size_t light;
-        std::uint64_t index;
-    };
-    std::vector<Batch> batches;
-    const std::uint64_t per_light = (photons + k_photon_batch - 1) / k_photon_batch;
+    std::vector<std::size_t> lights;  // the lights with a covered chain
     for (std::size_t l = 0; l < lt.light_count(); ++l)
         if (lt.cone(l).solid_angle > 0.0)
-            for (std::uint64_t b = 0; b < per_light; ++b)
-                batches.push_back(Batch{l, b});
-    std::vector<std::vector<PhotonDeposit>> out(batches.size());
+            lights.push_back(l);
+    const std::uint64_t per_light = (photons + k_photon_batch - 1) / k_photon_batch;
+    const std::uint64_t total = per_light * lights.size();
+    std::vector<std::vector<PhotonDeposit>> out;
     std::vector<LightTraceStats> worker_stats(static_cast<std::size_t>(threads));
-    parallel_for(batches.size(), threads, [&](std::size_t k, int w) {
-        const Batch& b = batches[k];
-        SampleRng rng(s.seed ^ k_photon_domain, (std::uint64_t{b.light} << 32) | b.index,
-                      static_cast<std::uint64_t>(pass));
-        const std::uint64_t begin = b.index * k_photon_batch;
-        const std::uint64_t end = std::min(photons, begin + k_photon_batch);
-        LightTraceStats& st = worker_stats[static_cast<std::size_t>(w)];
-        for (std::uint64_t p = begin; p < end; ++p)
-            if (const auto hit = lt.trace_photon(b.light, photons, rng, &st))
-                if (const std::optional<PhotonDeposit> d = deposit(*hit, st))
-                    out[k].push_back(*d);
-        progress.unit_done();
-    });
-    for (const auto& batch : out)
-        for (const PhotonDeposit& d : batch)
-            for (int c = 0; c < 3; ++c) {
-                buffer[3 * d.index + static_cast<std::size_t>(c)] += d.value[c];
-                if (second_buffer)
-                    (*second_buffer)[3 * d.index + static_cast<std::size_t>(c)] += d.value[c];
-            }
+    for (std::uint64_t first = 0; first < total; first += k_photon_chunk) {
+        const std::uint64_t count = std::min(k_photon_chunk, total - first);
+        out.assign(static_cast<std::size_t>(count), {});
+        parallel_for(static_cast<std::size_t>(count), threads, [&](std::size_t k, int w) {
+            const std::uint64_t batch = first + k;
+            const std::size_t light = lights[static_cast<std::size_t>(batch / per_light)];
+            const std::uint64_t index = batch % per_light;
+            SampleRng rng(s.seed ^ k_photon_domain, (std::uint64_t{light} << 32) | index,
+                          static_cast<std::uint64_t>(pass));
+            const std::uint64_t begin = index * k_photon_batch;
+            const std::uint64_t end = std::min(photons, begin + k_photon_batch);
+            LightTraceStats& st = worker_stats[static_cast<std::size_t>(w)];
+            for (std::uint64_t p = begin; p < end; ++p)
+                if (const auto hit = lt.trace_photon(light, photons, rng, &st))
+                    if (const std::optional<PhotonDeposit> d = deposit(*hit, st))
+                        out[k].push_back(*d);
+            progress.unit_done();
+        });
+        for (const auto& batch : out)
+            for (const PhotonDeposit& d : batch)
+                for (int c = 0; c < 3; ++c) {
+                    buffer[3 * d.index + static_cast<std::size_t>(c)] += d.value[c];
+                    if (second_buffer)
+                        (*second_buffer)[3 * d.index + static_cast<std::size_t>(c)] +=
+                            d.value[c];
+                }
+    }
     for (const LightTraceStats& st : worker_stats) {
         stats->emitted += st.emitted;
         stats->landed += st.landed;

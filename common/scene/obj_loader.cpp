@@ -2,7 +2,11 @@
 // OBJ parser: a line-oriented reader that reports the file and line of every error.
 #include "common/scene/obj_loader.h"
 
+#include "common/util/excerpt.h"
+
+#include <cerrno>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -84,14 +88,14 @@ private:
         Real value = 0.0;
         const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
         if (ec == std::errc::result_out_of_range)
-            return error(std::string(field) + ": number \"" + std::string(token) +
+            return error(std::string(field) + ": number \"" + excerpt(token) +
                          "\" is out of the range of a double");
         if (ec != std::errc() || ptr != s.data() + s.size() || s.empty())
-            return error(std::string(field) + ": \"" + std::string(token) +
+            return error(std::string(field) + ": \"" + excerpt(token) +
                          "\" is not a number");
         if (!std::isfinite(value))
             return error(std::string(field) + ": non-finite value \"" +
-                         std::string(token) + "\"");
+                         excerpt(token) + "\"");
         return value;
     }
 
@@ -114,17 +118,17 @@ private:
         const auto [ptr, ec] =
             std::from_chars(text.data(), text.data() + text.size(), value);
         if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
-            return error("bad " + std::string(kind) + " index \"" + std::string(text) +
-                         "\" in face corner \"" + std::string(corner) +
+            return error("bad " + std::string(kind) + " index \"" + excerpt(text) +
+                         "\" in face corner \"" + excerpt(corner) +
                          "\" (not an integer)");
         if (value == 0)
             return error("bad " + std::string(kind) + " index 0 in face corner \"" +
-                         std::string(corner) + "\" (OBJ indices start at 1)");
+                         excerpt(corner) + "\" (OBJ indices start at 1)");
         const long long n = static_cast<long long>(count);
         const long long resolved = value > 0 ? value - 1 : n + value;
         if (resolved < 0 || resolved >= n)
             return error(std::string(kind) + " index " + std::to_string(value) +
-                         " in face corner \"" + std::string(corner) +
+                         " in face corner \"" + excerpt(corner) +
                          "\" is out of range (" + std::to_string(count) + " " +
                          plural(kind) + " defined so far)");
         return static_cast<std::uint32_t>(resolved);
@@ -155,11 +159,11 @@ private:
             return c;
         const std::string_view ntext = rest.substr(s2 + 1);
         if (ntext.find('/') != std::string_view::npos)
-            return error("bad face corner \"" + std::string(token) +
+            return error("bad face corner \"" + excerpt(token) +
                          "\" (expected a, a/b, a//c or a/b/c)");
         if (ntext.empty()) {
             if (ttext.empty())
-                return error("bad face corner \"" + std::string(token) +
+                return error("bad face corner \"" + excerpt(token) +
                              "\" (expected a, a/b, a//c or a/b/c)");
             return c;  // "a/b/" : no normal
         }
@@ -253,23 +257,27 @@ Result<geometry::Mesh> parse_obj(std::string_view text, std::string_view display
 
 Result<std::string> read_text_file(const std::filesystem::path &path,
                                    std::string_view what) {
+    // Paths are quoted escaped and, past k_excerpt_path_chars, cut (excerpt.h).
+    const std::string quoted =
+        std::string(what) + " \"" + excerpt(path.string(), k_excerpt_path_chars) + "\"";
     std::error_code ec;
     const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status))
-        return fail(ErrorCode::not_found, "cannot open " + std::string(what) + " \"" +
-                                              path.string() + "\": no such file");
+    if (ec && ec != std::errc::no_such_file_or_directory)  // a symlink loop, EACCES, ...
+        return fail(ErrorCode::io_error, "cannot open " + quoted + ": " + ec.message());
+    if (!std::filesystem::exists(status))
+        return fail(ErrorCode::not_found, "cannot open " + quoted + ": no such file");
+    if (std::filesystem::is_directory(status))
+        return fail(ErrorCode::not_found, "cannot open " + quoted + ": it is a folder");
     if (!std::filesystem::is_regular_file(status))
-        return fail(ErrorCode::not_found, "cannot open " + std::string(what) + " \"" +
-                                              path.string() + "\": not a regular file");
+        return fail(ErrorCode::not_found, "cannot open " + quoted + ": not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in)
         return fail(ErrorCode::io_error,
-                    "cannot open " + std::string(what) + " \"" + path.string() + "\"");
+                    "cannot open " + quoted + ": " + std::strerror(errno));
     std::ostringstream buffer;
     buffer << in.rdbuf();
     if (in.bad())
-        return fail(ErrorCode::io_error,
-                    "error reading " + std::string(what) + " \"" + path.string() + "\"");
+        return fail(ErrorCode::io_error, "error reading " + quoted);
     return buffer.str();
 }
 

@@ -20,6 +20,13 @@ namespace caustics::scene {
 
 inline constexpr std::string_view k_scene_format = "caustics-scene/1";
 
+// Most pixels of a rendered image (camera width x height), and of all irradiance maps
+// of a render together (receivers x grid_resolution^2). Derived from memory: a render
+// keeps per pixel 5 double accumulators x 3 channels (120 bytes), the mean, caustic and
+// variance images (36 bytes) and the PNG preview's buffers (~9 bytes), about 165 bytes,
+// so 2^25 pixels (8K UHD, 7680 x 4320, fits) peak at about 5.2 GiB.
+inline constexpr std::int64_t k_max_image_pixels = std::int64_t{1} << 25;
+
 enum class FovAxis { x, y };
 
 // "camera" (optional as a whole and per field; defaults below).

@@ -7,8 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/bounds/bound_params.h"
 #include "common/scene/obj_loader.h"
 #include "common/scene/scene.h"
+#include "common/util/excerpt.h"
 
 namespace caustics::scene {
 
@@ -71,8 +73,8 @@ public:
             const std::string key = parsed.is_string() ? parsed.get<std::string>() : "";
             Frame &top = m_frames.back();
             if (!top.keys.insert(key).second && m_duplicate.empty())
-                m_duplicate = join(path_to_top(), key);
-            top.last_key = key;
+                m_duplicate = join(path_to_top(), excerpt(key));
+            top.last_key = excerpt(key);  // for field paths in messages
             break;
         }
         case E::value: count_element(); break;
@@ -166,6 +168,16 @@ private:
                 reason.find(": ", col == std::string::npos ? 0 : col);
             if (colon != std::string::npos)
                 reason = reason.substr(colon + 2);
+            // nlohmann quotes the whole token read so far (a 50 MB string, raw bytes).
+            static constexpr std::string_view k_last_read = "last read: '";
+            if (const std::size_t at = reason.find(k_last_read); at != std::string::npos) {
+                std::string token = reason.substr(at + k_last_read.size());
+                if (!token.empty() && token.back() == '\'')
+                    token.pop_back();
+                reason = reason.substr(0, at + k_last_read.size()) + excerpt(token) + "'";
+            } else {
+                reason = excerpt(reason, 4 * k_excerpt_chars);
+            }
             const std::string at = detector.current_path();
             return fail(ErrorCode::invalid_argument,
                         m_file + ":" + std::to_string(line) + ":" +
@@ -178,10 +190,10 @@ private:
             const std::size_t quote = token.find('\'');
             token = quote == std::string::npos ? "" : token.substr(quote);
             return error(detector.current_path(),
-                         "non-finite number (overflows a double: " + token + ")");
+                         "non-finite number (overflows a double: " + excerpt(token) + ")");
         } catch (const nlohmann::json::exception &e) {
             return fail(ErrorCode::invalid_argument,
-                        m_file + ": malformed JSON: " + e.what());
+                        m_file + ": malformed JSON: " + excerpt(e.what(), 4 * k_excerpt_chars));
         }
         if (!detector.duplicate().empty())
             return error(detector.duplicate(), "duplicate key");
@@ -204,8 +216,8 @@ private:
             for (std::string_view a : allowed)
                 known = known || key == a;
             if (!known)
-                return error(join(path, key),
-                             "unknown key \"" + key + "\" in " +
+                return error(join(path, excerpt(key)),
+                             "unknown key \"" + excerpt(key) + "\" in " +
                                  (path.empty() ? "the top level" : path) +
                                  " (allowed: " + list(allowed) + ")");
         }
@@ -312,7 +324,7 @@ private:
         CAUSTICS_TRY_ASSIGN(const Json *format, require(root, "", "format"));
         CAUSTICS_TRY_ASSIGN(const std::string f, string(*format, "format"));
         if (f != k_scene_format)
-            return error("format", "unsupported format \"" + f + "\" (expected \"" +
+            return error("format", "unsupported format \"" + excerpt(f) + "\" (expected \"" +
                                        std::string(k_scene_format) + "\")");
         if (const Json *camera = optional(root, "camera"))
             CAUSTICS_TRY(parse_camera(*camera));
@@ -361,7 +373,7 @@ private:
                 c.fov_axis = FovAxis::y;
             else
                 return error(join(p, "fov_axis"),
-                             "expected \"x\" or \"y\", got \"" + axis + "\"");
+                             "expected \"x\" or \"y\", got \"" + excerpt(axis) + "\"");
         }
         if (const Json *v = optional(j, "width")) {
             CAUSTICS_TRY_ASSIGN(const auto w, integer(*v, join(p, "width"), 1, 1 << 16));
@@ -371,6 +383,13 @@ private:
             CAUSTICS_TRY_ASSIGN(const auto h, integer(*v, join(p, "height"), 1, 1 << 16));
             c.height = static_cast<int>(h);
         }
+        if (std::int64_t{c.width} * c.height > k_max_image_pixels)
+            return error(p, "width x height = " + std::to_string(c.width) + " x " +
+                                std::to_string(c.height) + " = " +
+                                std::to_string(std::int64_t{c.width} * c.height) +
+                                " pixels exceeds the limit of " +
+                                std::to_string(k_max_image_pixels) +
+                                " (2^25, about 5 GiB of render memory; docs/SCENE.md)");
         const Vec3 view = c.target - c.eye;
         if (!(glm::length(view) > 0.0))
             return error(p, "eye and target coincide");
@@ -394,7 +413,7 @@ private:
             CAUSTICS_TRY_ASSIGN(const std::string t, string(*type, join(p, "type")));
             if (t != "point")
                 return error(join(p, "type"),
-                             "unsupported light type \"" + t + "\" (only \"point\")");
+                             "unsupported light type \"" + excerpt(t) + "\" (only \"point\")");
             PointLight light;
             CAUSTICS_TRY_ASSIGN(const Json *pos, require(l, p, "position"));
             CAUSTICS_TRY_ASSIGN(light.position, vec3(*pos, join(p, "position")));
@@ -414,7 +433,7 @@ private:
             return error("materials",
                          std::string("expected an object, got ") + type_name(j));
         for (const auto &[name, m] : j.items()) {
-            const std::string p = join("materials", name);
+            const std::string p = join("materials", excerpt(name));
             if (name.empty())
                 return error("materials", "empty material name");
             CAUSTICS_TRY(expect_object(m, p));
@@ -449,7 +468,7 @@ private:
                                     number_at_least(*ior, join(p, "ior"), 0.0, true));
             } else {
                 return error(join(p, "type"),
-                             "unknown material type \"" + t +
+                             "unknown material type \"" + excerpt(t) +
                                  "\" (expected diffuse, conductor or dielectric)");
             }
             m_scene.materials.push_back(mat);
@@ -470,7 +489,7 @@ private:
                 if (e->get<std::string>() != "auto")
                     return error(ep,
                                  "expected \"auto\" or a list of chain names, got \"" +
-                                     e->get<std::string>() + "\"");
+                                     excerpt(e->get<std::string>()) + "\"");
                 c.effects_auto = true;
             } else if (e->is_array()) {
                 c.effects_auto = false;
@@ -480,7 +499,7 @@ private:
                     const std::optional<Chain> chain = parse_chain(name);
                     if (!chain)
                         return error(index(ep, i),
-                                     "unknown chain \"" + name +
+                                     "unknown chain \"" + excerpt(name) +
                                          "\" (expected R, T, RR, RT, TR or TT)");
                     for (Chain seen : c.explicit_effects)
                         if (seen == *chain)
@@ -500,21 +519,27 @@ private:
                                 integer(*v, join(p, "grid_resolution"), 1, 16384));
             c.grid_resolution = static_cast<int>(res);
         }
-        if (const Json *v = optional(j, "alpha")) {
-            CAUSTICS_TRY_ASSIGN(c.alpha,
-                                number_at_least(*v, join(p, "alpha"), 0.0, true));
-        }
-        if (const Json *v = optional(j, "sigma")) {
-            CAUSTICS_TRY_ASSIGN(c.sigma,
-                                number_at_least(*v, join(p, "sigma"), 0.0, true));
-        }
-        if (const Json *v = optional(j, "min_box")) {
-            CAUSTICS_TRY_ASSIGN(c.min_box,
-                                number_at_least(*v, join(p, "min_box"), 0.0, true));
-        }
-        if (const Json *v = optional(j, "tolerance")) {
-            CAUSTICS_TRY_ASSIGN(c.tolerance,
-                                number_at_least(*v, join(p, "tolerance"), 0.0, false));
+        // The bound parameters follow the service's rules (bounds::check_bound_params).
+        bounds::BoundParams params;
+        const std::pair<const char *, Real *> fields[] = {{"alpha", &c.alpha},
+                                                           {"sigma", &c.sigma},
+                                                           {"min_box", &c.min_box},
+                                                           {"tolerance", &c.tolerance}};
+        for (const auto &[name, value] : fields)
+            if (const Json *v = optional(j, name)) {
+                CAUSTICS_TRY_ASSIGN(*value, number(*v, join(p, name)));
+            }
+        params.alpha = c.alpha;
+        params.sigma = c.sigma;
+        params.min_box = c.min_box;
+        params.tolerance = c.tolerance;
+        if (const auto problem = bounds::check_bound_params(params)) {
+            Real got = 0.0;
+            for (const auto &[name, value] : fields)
+                if (problem->field == name)
+                    got = *value;
+            return error(join(p, problem->field),
+                         problem->rule + " (got " + format_real(got) + ")");
         }
         return {};
     }
@@ -533,17 +558,31 @@ private:
                                 number_at_least(*v, join(p, "gamma"), 0.0, true));
         }
         if (const Json *v = optional(j, "seed")) {
+            // Any 64-bit unsigned value; written with a fraction or exponent (3.0, 1e3)
+            // only up to 2^53, where doubles are exact.
+            const std::string sp = join(p, "seed");
+            const std::string range = "must be an integer in [0, 18446744073709551615]";
             if (v->is_number_unsigned()) {
                 r.seed = v->get<std::uint64_t>();
+            } else if (v->is_number_integer()) {  // negative (nlohmann: signed)
+                return error(sp, range + " (got " + std::to_string(v->get<std::int64_t>()) +
+                                     ", negative)");
             } else {
-                CAUSTICS_TRY_ASSIGN(const auto seed,
-                                    integer(*v, join(p, "seed"), 0,
-                                            std::numeric_limits<std::int64_t>::max()));
-                r.seed = static_cast<std::uint64_t>(seed);
+                CAUSTICS_TRY_ASSIGN(const Real x, number(*v, sp));
+                if (!(x >= 0.0) || std::floor(x) != x || x > 9007199254740992.0)
+                    return error(sp, range + " (got " + format_real(x) +
+                                         (x < 0.0 ? ", negative" : "") +
+                                         "; above 2^53 write the digits without a "
+                                         "fraction or exponent)");
+                r.seed = static_cast<std::uint64_t>(x);
             }
         }
         return {};
     }
+
+    // Largest magnitude of a scale factor or a linear matrix entry (and 1 / it the
+    // smallest scale): (1e100)^3 stays finite, so the invertibility test cannot overflow.
+    static constexpr Real k_max_linear = 1e100;
 
     // "transform": {"matrix": [16]} | {"scale", "rotate_deg", "translate"} (S, then R,
     // then T).
@@ -561,6 +600,10 @@ private:
             Real rows[4][4];
             for (std::size_t k = 0; k < 16; ++k) {
                 CAUSTICS_TRY_ASSIGN(rows[k / 4][k % 4], number((*m)[k], index(mp, k)));
+                if (k < 12 && k % 4 != 3 && std::abs(rows[k / 4][k % 4]) > k_max_linear)
+                    return error(index(mp, k), "a linear entry must have a magnitude <= " +
+                                                   format_real(k_max_linear) + " (got " +
+                                                   format_real(rows[k / 4][k % 4]) + ")");
             }
             if (rows[3][0] != 0.0 || rows[3][1] != 0.0 || rows[3][2] != 0.0 ||
                 rows[3][3] != 1.0)
@@ -579,6 +622,13 @@ private:
                 }
                 if (scale.x == 0.0 || scale.y == 0.0 || scale.z == 0.0)
                     return error(sp, "scale factors must be non-zero");
+                for (int k = 0; k < 3; ++k)
+                    if (!(std::abs(scale[k]) >= 1.0 / k_max_linear &&
+                          std::abs(scale[k]) <= k_max_linear))
+                        return error(sp, "scale factors must have a magnitude in [" +
+                                             format_real(1.0 / k_max_linear) + ", " +
+                                             format_real(k_max_linear) + "] (got " +
+                                             format_real(scale[k]) + ")");
                 s = geometry::Transform::scale(scale);
             }
             if (const Json *v = optional(j, "rotate_deg")) {
@@ -673,9 +723,9 @@ private:
         if (!found) {
             std::string known;
             for (const Material &m : m_scene.materials)
-                known += (known.empty() ? "" : ", ") + m.name;
+                known += (known.empty() ? "" : ", ") + excerpt(m.name);
             return error(join(p, "material"),
-                         "unknown material \"" + material +
+                         "unknown material \"" + excerpt(material) +
                              "\" (defined: " + (known.empty() ? "none" : known) + ")");
         }
         m_used_materials.insert(obj.material);
@@ -725,7 +775,7 @@ private:
             if (obj.receiver) {
                 const Material &mat = m_scene.materials[obj.material];
                 if (mat.type != MaterialType::diffuse)
-                    return error(join(p, "material"), "receiver material \"" + mat.name +
+                    return error(join(p, "material"), "receiver material \"" + excerpt(mat.name) +
                                                           "\" must be diffuse");
                 obj.receiver_index = static_cast<int>(m_scene.receivers.size());
                 m_scene.receivers.push_back(
@@ -746,7 +796,7 @@ private:
     void finish() {
         for (std::size_t m = 0; m < m_scene.materials.size(); ++m)
             if (!m_used_materials.contains(m))
-                warn(join("materials", m_scene.materials[m].name),
+                warn(join("materials", excerpt(m_scene.materials[m].name)),
                      "material is not used by any object");
         if (m_scene.receivers.empty())
             warn("objects", "no receiver (\"receiver\": true): no caustics are computed");

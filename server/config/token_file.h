@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 #include "common/util/result.h"
 
@@ -19,6 +20,10 @@ inline constexpr std::size_t k_min_token_chars = 16;
 // Returns the token in the file at `path`. Fails io_error when the file cannot be read,
 // invalid_argument when the token is shorter than k_min_token_chars.
 inline Result<std::string> read_token_file(const std::filesystem::path& path) {
+    std::error_code ec;  // a folder opens as an empty stream: say what it is
+    if (std::filesystem::is_directory(path, ec))
+        return fail(ErrorCode::io_error,
+                    path.string() + ": cannot read the token file: it is a folder");
     std::ifstream in(path);
     if (!in)
         return fail(ErrorCode::io_error, path.string() + ": cannot read the token file");

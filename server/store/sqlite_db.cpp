@@ -10,7 +10,17 @@ Result<std::unique_ptr<Connection>> Connection::open(const std::filesystem::path
                                                      bool read_only, bool create,
                                                      int busy_timeout_ms) {
     std::error_code ec;
-    if ((read_only || !create) && !std::filesystem::exists(path, ec))
+    // A folder or a device is named as such (SQLite would say "disk I/O error").
+    const auto status = std::filesystem::status(path, ec);
+    if (ec && ec != std::errc::no_such_file_or_directory)
+        return fail(ErrorCode::io_error, path.string() + ": cannot open: " + ec.message());
+    if (std::filesystem::is_directory(status))
+        return fail(ErrorCode::io_error,
+                    path.string() + ": cannot open: it is a folder, not a store file");
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        return fail(ErrorCode::io_error,
+                    path.string() + ": cannot open: not a regular file");
+    if ((read_only || !create) && !std::filesystem::exists(status))
         return fail(ErrorCode::not_found, path.string() + ": no such store file");
     int flags = SQLITE_OPEN_NOMUTEX;  // each connection is used by one thread at a time
     flags |= read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;

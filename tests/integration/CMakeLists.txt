@@ -87,3 +87,22 @@ add_test(NAME merge_cli
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-merge>
           $<TARGET_FILE:caustics-imgdiff> ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(merge_cli PROPERTIES LABELS integration TIMEOUT 300)
+
+# Outputs never replace inputs or special files, unwritable folders are found before any
+# work, a failed render leaves no output (issue 14, defects 5 and 6): all four tools.
+add_test(NAME output_files_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_files_cli_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-bounds>
+          $<TARGET_FILE:caustics-cache> $<TARGET_FILE:caustics-cache-fixture>
+          $<TARGET_FILE:caustics-merge> ${CAUSTICS_TEST_MESHES_DIR})
+set_tests_properties(output_files_cli PROPERTIES LABELS integration TIMEOUT 300)
+
+# Stated limits for the sizes a user controls, checked before any work, and messages that
+# name the problem and quote user text only as a short escaped excerpt (issue 14,
+# defects 4 and 10).
+add_test(NAME limits_messages_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/limits_messages_cli_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-bounds>
+          $<TARGET_FILE:caustics-cache> $<TARGET_FILE:caustics-merge>
+          ${CAUSTICS_TEST_MESHES_DIR})
+set_tests_properties(limits_messages_cli PROPERTIES LABELS integration TIMEOUT 300)

@@ -216,7 +216,7 @@ bad notexr 2 'must name a .exr file' scene.json --out bad.png
 bad spp0 2 '--spp expects an integer' scene.json --out bad.exr --spp 0
 bad mode 2 "--mode expects bounded, enumerate or lighttrace, got 'fast'" scene.json \
     --out bad.exr --mode fast
-bad tile_range 2 "--tile expects I/N with 0 <= I < N, got '3/3'" scene.json --out bad.exr \
+bad tile_range 2 "--tile expects I/N with 0 <= I < N <= 999999999, got '3/3'" scene.json --out bad.exr \
     --tile 3/3
 bad tile_text 2 "--tile expects I/N" scene.json --out bad.exr --tile half
 bad tile_zero 2 "--tile expects I/N" scene.json --out bad.exr --tile 0/0

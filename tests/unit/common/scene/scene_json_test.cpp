@@ -319,7 +319,7 @@ TEST_F(SceneJson, BadParameterRanges) {
     EXPECT_CONTAINS(m,
                     "scene.json: caustics.grid_resolution: must be an integer in [1, ");
     m = error_of(scene_text(k_floor, R"(, "caustics": {"alpha": -2})"));
-    EXPECT_CONTAINS(m, "scene.json: caustics.alpha: must be > 0");
+    EXPECT_CONTAINS(m, "scene.json: caustics.alpha: must be > 1 (got -2)");
     m = error_of(scene_text(k_floor, R"(, "caustics": {"sigma": 0})"));
     EXPECT_CONTAINS(m, "scene.json: caustics.sigma: must be > 0");
     m = error_of(scene_text(k_floor, R"(, "caustics": {"tolerance": -0.1})"));
