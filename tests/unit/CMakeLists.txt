@@ -18,6 +18,7 @@ function(caustics_add_unit_test name)
 endfunction()
 
 add_subdirectory(common/math)
+add_subdirectory(common/util)
 add_subdirectory(common/scene)
 add_subdirectory(support)
 add_subdirectory(common/table)

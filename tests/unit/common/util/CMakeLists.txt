@@ -1,0 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
+# common/util: the output-file checks and renames (real files, FIFOs and hard links in a
+# temp dir) and the message excerpts.
+caustics_add_unit_test(unit_util_tests excerpt_test.cpp output_files_test.cpp)
