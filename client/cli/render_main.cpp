@@ -19,6 +19,7 @@
 #include "client/render/light_tracer.h"
 #include "client/net/embedded.h"
 #include "client/render/renderer.h"
+#include "client/render/solve_recorder.h"
 #include "common/scene/scene.h"
 #include "common/util/output_files.h"
 #include "common/util/parallel.h"
@@ -63,6 +64,8 @@ RenderFiles files_of(const cli::RenderOptions& options, const scene::Scene& scen
                                           : options.out_path});
     if (options.preview_path)
         f.outputs.push_back({"--preview", *options.preview_path});
+    if (options.record_solves)  // last: not an image ("wrote" lists the images)
+        f.outputs.push_back({"--record-solves", *options.record_solves});
     return f;
 }
 
@@ -150,6 +153,11 @@ int main(int argc, char** argv) {
     integrator_options.mode = options.mode;
     integrator_options.gamma = {options.gamma_mode, options.gamma.value_or(scene->render.gamma)};
     integrator_options.max_specular_depth = options.max_specular_depth;
+    std::optional<render::SolveRecorder> recorder;  // --record-solves
+    if (options.record_solves) {
+        recorder.emplace(options.record_lookups);
+        integrator_options.solve_recorder = &*recorder;
+    }
     auto integrator = render::Integrator::create(*scene, *embree, tables.tables,
                                                  integrator_options);
     if (!integrator)
@@ -191,6 +199,7 @@ int main(int argc, char** argv) {
     // Every output is written to a temporary first and renamed only when all are done, so
     // a failure (e.g. of the preview) leaves none of them behind.
     StagedFiles staged;
+    std::optional<solve::SolveRecordFile> recorded;
     for (std::size_t f = 0; f < result->films.size(); ++f) {
         const int receiver = options.irradiance_map ? static_cast<int>(f) : -1;
         const std::filesystem::path& path = files.outputs[f].path;
@@ -208,8 +217,22 @@ int main(int argc, char** argv) {
             return error(tmp.error().message);
         staged.add(*tmp, *options.preview_path);
     }
+    if (recorder) {  // staged with the images: renamed only if everything was written
+        recorded = recorder->file();
+        const std::filesystem::path tmp = temp_path_next_to(*options.record_solves);
+        if (auto w = solve::write_solve_records(tmp, *recorded); !w) {
+            std::error_code ec;
+            std::filesystem::remove(tmp, ec);
+            return error(w.error().message);
+        }
+        staged.add(tmp, *options.record_solves);
+    }
     if (auto committed = staged.commit(); !committed)
         return error(committed.error().message);
+    if (recorded && !options.quiet)
+        std::printf("recorded %zu solves of %llu lookups in %s\n", recorded->records.size(),
+                    static_cast<unsigned long long>(recorded->lookups),
+                    options.record_solves->c_str());
     if (options.stats)
         print_stats(*result);
     if (!options.quiet) {
@@ -220,7 +243,8 @@ int main(int argc, char** argv) {
                         integrator_options.gamma.value);
         std::printf("); precompute %.2f s\n", tables.seconds);
         for (const NamedPath& out : files.outputs)
-            std::printf("wrote %s\n", out.path.c_str());
+            if (out.name != "--record-solves")
+                std::printf("wrote %s\n", out.path.c_str());
     }
     return 0;
 }
