@@ -97,6 +97,9 @@ absent render_preview_is_out same.exr
 expect render_out_is_db 2 "--out $WORK/db.exr is the same file as --cache-db" \
     "$RENDER" scene.json -q --out "$WORK/db.exr" --cache-db db.exr
 absent render_out_is_db db.exr
+expect render_record_is_scene 2 "--record-solves scene.json is the same file as the scene" \
+    "$RENDER" scene.json -q --out rec.exr --record-solves scene.json
+absent render_record_is_scene rec.exr
 expect render_out_is_scene 2 "is the same file as the scene" "$RENDER" scene.exr -q --out scene.exr
 expect merge_out_is_part 2 "--out part1.exr is the same file as part part1.exr" \
     "$MERGE" --out part1.exr part0.exr part1.exr
