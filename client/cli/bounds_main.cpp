@@ -27,7 +27,8 @@ writes one CSV line per (cell, tuple) entry.
 
 Common options:
   --csv OUT.csv    write the table entries (chain,light,receiver,i,j,object,triangle,
-                   object2,triangle2,bound)
+                   object2,triangle2,bound); OUT.csv must not be the scene or a mesh
+                   (exit 2), and its folder must be writable (checked before computing)
   --threads N      worker threads (default: all cores)
   --stats          print node counts, timings and entry counts
 

@@ -34,7 +34,8 @@ Commands:
   evict KEY                    remove one table
   evict --older-than DURATION  remove tables not accessed for DURATION (30d, 12h, 90m,
                                45s, 2w, or sums like 1d12h) and meshes nothing uses
-  export KEY --csv OUT.csv     write the table's entries as caustics-bounds CSV
+  export KEY --csv OUT.csv     write the table's entries as caustics-bounds CSV (OUT.csv
+                               must not be the --db file or the token file: exit 2)
 KEY is 32 hex digits or a unique prefix of at least 4.
 
 Common options:

@@ -12,6 +12,7 @@
 
 #include "client/cli/cli_outputs.h"
 #include "client/image/exr_io.h"
+#include "common/util/excerpt.h"
 #include "common/util/output_files.h"
 
 namespace {
@@ -26,7 +27,9 @@ Sums the tile EXRs of one render (caustics-render --tile I/N, every I from 0 to 
 into the whole frame. The attributes of part 0 are kept, with tile 0/1, the frame's rows,
 render_seconds summed over the parts and merged_parts = N.
 
-  --out FRAME.exr   output file (written to a temporary file, then renamed)
+  --out FRAME.exr   output file (written to a temporary file, then renamed; it must
+                    not be one of the parts, and an existing FRAME.exr must be a
+                    regular file: checked before any part is read)
   -h, --help        show this help
 Exit status: 0 on success, 1 on unreadable or mismatched parts, 2 on a usage error.
 )";
@@ -35,9 +38,10 @@ Exit status: 0 on success, 1 on unreadable or mismatched parts, 2 on a usage err
 constexpr const char* k_same[] = {"scene_hash", "table_keys", "mode", "gamma_mode", "gamma",
                                   "seed", "spp", "image", "tile_count"};
 
+// An attribute as text for messages: escaped and cut (a part's strings are file data).
 std::string text_of(const ExrAttributes& a, const std::string& name) {
     for (const auto& [k, v] : a.strings)
-        if (k == name) return v;
+        if (k == name) return caustics::excerpt(v);
     for (const auto& [k, v] : a.numbers)
         if (k == name) return std::to_string(v);
     return "(absent)";

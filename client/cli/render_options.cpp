@@ -73,6 +73,11 @@ Options for scripting or debugging:
   -h, --help           show this help
   --version            print the version
 
+Outputs (--out, --preview, --record-solves) are checked before any work: one that is
+the same file as an input (the scene, a mesh, the cache DB, the token file) or as another
+output is a usage error; an existing output must be a regular file and its folder
+writable. They are written to temporaries and renamed together at the end.
+
 Exit status: 0 on success, 1 on bad input or a failed render (the message names the
 file, field or flag; no output file is left behind), 2 on a usage error.
 )";

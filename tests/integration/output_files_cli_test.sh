@@ -155,6 +155,9 @@ touch afile
 expect render_folder_is_file 1 "--out afile/x.exr: afile is not a folder (it is a file)" \
     "$RENDER" scene.json -q --out afile/x.exr
 
+# No message carries a stale errno ("rename failed: Success").
+if grep -l "Success" ./*.err >/dev/null 2>&1; then fail "a message says Success: $(grep -h Success ./*.err)"; else pass; fi
+
 # ---- the checks let ordinary runs through ---------------------------------------------
 "$RENDER" scene.json -q --out ok.exr --preview ok.png && [[ -f ok.exr && -f ok.png ]] && pass ||
     fail "a plain render with a preview failed"
