@@ -273,14 +273,19 @@ private:
                                        std::to_string(u) + ")");
             value = static_cast<std::int64_t>(u);
         } else {
-            if (std::floor(v) != v || std::abs(v) > 9.0e15)
+            if (std::floor(v) != v)
                 return error(path, "expected an integer, got " + format_real(v));
+            if (std::abs(v) > 9.0e15)  // beyond the exact doubles: said as the range
+                return error(path, "must be an integer in [" + std::to_string(lower) +
+                                       ", " + std::to_string(upper) + "] (got " +
+                                       format_real(v) + ")");
             value = static_cast<std::int64_t>(v);
         }
-        if (value < lower || value > upper)
+        if (value < lower || value > upper)  // a negative value is said to be one
             return error(path, "must be an integer in [" + std::to_string(lower) + ", " +
                                    std::to_string(upper) + "] (got " +
-                                   std::to_string(value) + ")");
+                                   std::to_string(value) +
+                                   (value < 0 && lower >= 0 ? ", negative" : "") + ")");
         return value;
     }
     Result<Vec3> vec3(const Json &j, const std::string &path) const {

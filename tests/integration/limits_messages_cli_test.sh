@@ -106,6 +106,9 @@ expect tile_limits 2 "--tile expects I/N with 0 <= I < N <= 999999999, got '3/3'
 scene negative_seed.json '"width": 8, "height": 6' '"grid_resolution": 8' '' '"seed": -5'
 expect seed_negative 1 "render.seed: must be an integer in [0, 18446744073709551615] (got -5, negative)" \
     "$BOUNDS" negative_seed.json --analyze
+scene negative_grid.json '"width": 8, "height": 6' '"grid_resolution": -5' '' '"seed": 3'
+expect grid_negative 1 "caustics.grid_resolution: must be an integer in [1, 16384] (got -5, negative)" \
+    "$BOUNDS" negative_grid.json --analyze
 expect seed_flag_negative 2 "--seed expects an integer in [0, 18446744073709551615], got '-5' (negative)" \
     "$RENDER" ok.json -q --out s.exr --seed -5
 expect spp_negative 2 "--spp expects an integer in [1, 16777216], got '-5' (negative)" \
