@@ -20,6 +20,7 @@
 #include "client/net/embedded.h"
 #include "client/render/renderer.h"
 #include "client/render/solve_recorder.h"
+#include "common/bounds/table_compute.h"
 #include "common/scene/scene.h"
 #include "common/util/output_files.h"
 #include "common/util/parallel.h"
@@ -124,6 +125,9 @@ int main(int argc, char** argv) {
     const RenderFiles files = files_of(options, *scene);
     if (auto ok = cli::check_outputs("caustics-render", files.inputs, files.outputs); !ok)
         return error(ok.error().message);
+    if (options.mode != render::RenderMode::lighttrace)  // the tables it will hold
+        if (auto ok = bounds::check_table_sizes(*scene); !ok)
+            return error(ok.error().message);
     if (!options.quiet)
         std::fputs(cli::summarize_scene(*scene).c_str(), stdout);
     const int threads = options.threads.value_or(default_thread_count());

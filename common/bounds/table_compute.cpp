@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "common/bounds/table_compute.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <string>
@@ -64,7 +65,11 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     const Vec3 light = scene.lights[static_cast<std::size_t>(spec.light)].position;
     const auto& receiver = scene.receivers[static_cast<std::size_t>(spec.receiver)].quad;
     const int threads = options.threads > 0 ? options.threads : default_thread_count();
-    const int workers = std::max(1, std::min<int>(threads, static_cast<int>(items.size())));
+    const std::size_t scratch = 16 * static_cast<std::size_t>(res) * static_cast<std::size_t>(res);
+    const auto memory_workers =
+        static_cast<int>(std::clamp<std::size_t>(k_max_scratch_bytes / scratch, 1, 1 << 20));
+    const int workers = std::max(
+        1, std::min({threads, static_cast<int>(items.size()), memory_workers}));
     // Per-worker state, each on its own cache lines (no false sharing between workers).
     struct alignas(128) Worker {
         table::TableShard shard;
@@ -119,13 +124,38 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
     return table;
 }
 
-Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options) {
+std::size_t planned_table_count(const scene::Scene& scene) {
+    std::size_t chains = 0;
+    for (scene::Chain chain : scene.effects.chains)
+        if ((chain == scene::Chain::R || chain == scene::Chain::T) &&
+            !specular_objects_for(scene, chain).empty())
+            ++chains;
+    return chains * scene.lights.size() * scene.receivers.size();
+}
+
+Result<void> check_table_sizes(const scene::Scene& scene) {
     const int res = scene.caustics.grid_resolution;
+    const std::string where = scene.display_name + ": caustics.grid_resolution: ";
     if (res > k_max_bounds_res)
         return fail(ErrorCode::invalid_argument,
-                    scene.display_name + ": caustics.grid_resolution: " + std::to_string(res) +
-                        " exceeds the bounder's limit of " +
+                    where + std::to_string(res) + " exceeds the bounder's limit of " +
                         std::to_string(k_max_bounds_res));
+    const std::size_t tables = planned_table_count(scene);
+    const std::int64_t cells = static_cast<std::int64_t>(tables) * res * res;
+    if (cells > k_max_table_cells)
+        return fail(ErrorCode::invalid_argument,
+                    where + std::to_string(tables) + " tables (chains x " +
+                        std::to_string(scene.lights.size()) + " lights x " +
+                        std::to_string(scene.receivers.size()) + " receivers) x " +
+                        std::to_string(res) + "^2 = " + std::to_string(cells) +
+                        " cells exceed the limit of " + std::to_string(k_max_table_cells) +
+                        " (2^28: 8 bytes of cell offsets each, 2 GiB); lower the resolution "
+                        "or split the scene");
+    return {};
+}
+
+Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options) {
+    CAUSTICS_TRY(check_table_sizes(scene));
     const BoundParams params = bound_params_of(scene);
     ComputeResult out;
     for (scene::Chain chain : scene.effects.chains) {

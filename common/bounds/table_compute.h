@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -41,7 +42,7 @@ struct ComputeResult {
 
 // Returns the tables of the one-bounce chains (R, T) in scene.effects, for every light
 // and receiver; two-bounce chains are listed in `skipped` (not implemented yet). Fails
-// (invalid_argument) if the grid resolution exceeds k_max_bounds_res.
+// (invalid_argument) as check_table_sizes.
 Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options);
 
 // Computes one table (the building block of compute_tables).
@@ -51,5 +52,21 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
 
 // Dense per-thread splat grids cost 16 bytes per cell: 4096^2 cells = 256 MiB per thread.
 inline constexpr int k_max_bounds_res = 4096;
+// The splat grids of all workers of one table together stay within this: compute_table
+// runs at most max(1, k_max_scratch_bytes / (16 res^2)) workers (16 at res 4096), so
+// --threads does not multiply the memory (tables do not depend on the thread count).
+inline constexpr std::size_t k_max_scratch_bytes = std::size_t{4} << 30;
+// Most cells of all the tables of a scene together (one-bounce chains x lights x
+// receivers x res^2): a table keeps 8 bytes of cell offsets per cell before any entry,
+// and a render holds all its tables, so 2^28 cells are 2 GiB of offsets.
+inline constexpr std::int64_t k_max_table_cells = std::int64_t{1} << 28;
+
+// Returns the number of tables compute_tables makes for the scene (one-bounce chains
+// with specular objects x lights x receivers).
+std::size_t planned_table_count(const scene::Scene& scene);
+// Fails (invalid_argument, "SCENE: caustics.grid_resolution: ...") when the resolution
+// exceeds k_max_bounds_res or the planned tables exceed k_max_table_cells. Called by
+// compute_tables and by caustics-render before it asks for tables.
+Result<void> check_table_sizes(const scene::Scene& scene);
 
 }  // namespace caustics::bounds

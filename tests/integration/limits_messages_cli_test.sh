@@ -75,7 +75,20 @@ expect photons_limit 2 "--photons expects an integer in [1, 17592186044416], got
 scene big_grid.json '"width": 8, "height": 6' '"grid_resolution": 16384' '' '"seed": 3'
 expect map_cells_limit 1 "--irradiance-map needs 1 receiver(s) x 16384^2 = 268435456 cells" \
     "$RENDER" big_grid.json -q --mode lighttrace --irradiance-map --out m.exr
-[[ ! -e huge.exr && ! -e p.exr && ! -e m.exr ]] && pass || fail "a refused render left a file"
+# 17 lights x 1 receiver x 4096^2 cells: over the 2^28 table cells (2 GiB of offsets).
+python3 - <<'PY'
+import json
+s = json.load(open("ok.json"))
+s["lights"] = [{"type": "point", "position": [1, 3, 1 + k / 10], "intensity": [1, 1, 1]}
+               for k in range(17)]
+s["caustics"]["grid_resolution"] = 4096
+json.dump(s, open("many_tables.json", "w"))
+PY
+expect table_cells_bounds 1 "caustics.grid_resolution: 17 tables (chains x 17 lights x 1 receivers) x 4096^2 = 285212672 cells exceed the limit of 268435456" \
+    "$BOUNDS" many_tables.json -q --csv t.csv
+expect table_cells_render 1 "cells exceed the limit of 268435456" \
+    "$RENDER" many_tables.json -q --out t.exr
+[[ ! -e huge.exr && ! -e p.exr && ! -e m.exr && ! -e t.csv && ! -e t.exr ]] && pass || fail "a refused render left a file"
 "$RENDER" --help >help.txt
 for limit in "1 to 16777216" "1 to 17592186044416" "0 <= I < N <= 999999999" \
     "0 to 18446744073709551615" "at most 2^25 cells"; do
