@@ -118,6 +118,11 @@ expect bounds_csv_fifo 1 "--csv fifo.csv: it exists and is a FIFO" \
 expect merge_out_fifo 1 "--out fifo.exr: it exists and is a FIFO" \
     "$MERGE" --out fifo.exr part0.exr part1.exr
 [[ -p fifo.exr && -p fifo.csv && -d folder.exr ]] && pass || fail "a FIFO or folder was replaced"
+if mknod null.exr c 1 3 2>/dev/null; then  # a device named *.exr (needs root)
+    expect render_out_device 1 "--out null.exr: it exists and is a device" \
+        "$RENDER" scene.json -q --out null.exr
+    [[ -c null.exr ]] && pass || fail "the device null.exr was replaced"
+fi
 
 # ---- defect 6: nothing is left behind ---------------------------------------------------
 mkdir adir
