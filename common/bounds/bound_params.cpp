@@ -14,13 +14,12 @@ std::string number(double v) {
     return text;
 }
 
-// Returns "must be ..." for the range of `info` (integers are always finite).
-std::string rule(const BoundParamInfo& info, bool integer) {
-    const std::string lo = (info.lo_open ? "> " : ">= ") + number(info.lo);
+// Returns "must be ..." for the range of `info` ("must be > 1", "must be in (0, 1]").
+std::string rule(const BoundParamInfo& info) {
     if (std::isfinite(info.hi))
         return "must be in " + std::string(info.lo_open ? "(" : "[") + number(info.lo) + ", " +
                number(info.hi) + "]";
-    return integer ? "must be " + lo : "must be finite and " + lo;
+    return std::string("must be ") + (info.lo_open ? "> " : ">= ") + number(info.lo);
 }
 
 }  // namespace
@@ -35,19 +34,22 @@ BoundParams bound_params_of(const scene::Scene& scene) {
     return p;
 }
 
-Result<void> validate_bound_params(const BoundParams& p, const std::string& prefix) {
-    Result<void> out;
+std::optional<BoundParamProblem> check_bound_params(const BoundParams& p) {
+    std::optional<BoundParamProblem> out;
     for_each_bound_param(p, [&](const BoundParamInfo& info, const auto& value) {
-        if (!out)
-            return;
-        constexpr bool integer = std::is_integral_v<std::remove_cvref_t<decltype(value)>>;
         const double x = static_cast<double>(value);
         const bool ok = std::isfinite(x) && (info.lo_open ? x > info.lo : x >= info.lo) &&
                         x <= info.hi;
-        if (!ok)
-            out = fail(ErrorCode::invalid_argument, prefix + info.name + ": " + rule(info, integer));
+        if (!ok && !out)
+            out = BoundParamProblem{info.name, rule(info)};
     });
     return out;
+}
+
+Result<void> validate_bound_params(const BoundParams& p, const std::string& prefix) {
+    if (const auto problem = check_bound_params(p))
+        return fail(ErrorCode::invalid_argument, prefix + problem->field + ": " + problem->rule);
+    return {};
 }
 
 }  // namespace caustics::bounds

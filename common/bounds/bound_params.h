@@ -12,6 +12,7 @@
 #pragma once
 
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "common/scene/scene.h"
@@ -79,8 +80,25 @@ void for_each_bound_param(Params& p, F&& f) {
 // (BoundParamInfo::scene_field), the defaults otherwise.
 BoundParams bound_params_of(const scene::Scene& scene);
 
-// Returns success, or invalid_argument "<prefix><name>: must be ..." for the first
-// parameter outside its range (or not finite).
+// A bound parameter that breaks its rule: the field name as in BoundParams ("alpha")
+// and the rule it breaks ("must be > 1").
+struct BoundParamProblem {
+    std::string field;
+    std::string rule;
+};
+
+// The rules of the bound parameters, in one place (issue 14, defect 7): the scene
+// parser checks "caustics.*" with it and the cache service its precompute requests
+// ("params.*"), so a scene the parser accepts is never refused by the service. The
+// ranges are for_each_bound_param's: alpha > 1 (the max/min ratio is >= 1: alpha <= 1
+// would split every box down to min_box), sigma > 0, min_box in (0, 1] (a barycentric
+// side), tolerance >= 0, sign_split_min_area >= 0, min_irradiance_floor > 0,
+// max_nodes_per_triangle >= 1; every value finite. Returns the first broken rule, or
+// nullopt.
+std::optional<BoundParamProblem> check_bound_params(const BoundParams& p);
+
+// Returns success, or invalid_argument "<prefix><field>: <rule>" for the first broken
+// rule of check_bound_params.
 Result<void> validate_bound_params(const BoundParams& p, const std::string& prefix);
 
 }  // namespace caustics::bounds

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string>
@@ -42,8 +43,7 @@ struct ComputeResult {
 };
 
 // Returns the tables of plan_tables(scene), in its order; its skipped chains are listed
-// in `skipped`. Fails (invalid_argument) if the grid resolution exceeds
-// k_max_bounds_res.
+// in `skipped`. Fails (invalid_argument) as check_table_sizes.
 Result<ComputeResult> compute_tables(const scene::Scene& scene, const ComputeOptions& options);
 
 // Computes the table of `plan` (the building block of compute_tables and of the server's
@@ -59,5 +59,22 @@ table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
 
 // Returns the meshes of the plan's objects in `scene` (for compute_table).
 std::vector<const geometry::Mesh*> plan_meshes(const scene::Scene& scene, const TablePlan& plan);
+
+// The splat grids of all workers of one table together stay within this: compute_table
+// runs at most max(1, k_max_scratch_bytes / (16 res^2)) workers (16 at res 4096), so
+// --threads does not multiply the memory (tables do not depend on the thread count).
+inline constexpr std::size_t k_max_scratch_bytes = std::size_t{4} << 30;
+// Most cells of all the tables of a scene together (one-bounce chains x lights x
+// receivers x res^2): a table keeps 8 bytes of cell offsets per cell before any entry,
+// and a render holds all its tables, so 2^28 cells are 2 GiB of offsets.
+inline constexpr std::int64_t k_max_table_cells = std::int64_t{1} << 28;
+
+// Returns the number of tables plan_tables(scene) holds (table_chains x lights x
+// receivers), without hashing any mesh.
+std::size_t planned_table_count(const scene::Scene& scene);
+// Fails (invalid_argument, "SCENE: caustics.grid_resolution: ...") when the resolution
+// exceeds k_max_bounds_res or the planned tables exceed k_max_table_cells. Called by
+// compute_tables and by caustics-render before it asks for tables.
+Result<void> check_table_sizes(const scene::Scene& scene);
 
 }  // namespace caustics::bounds

@@ -82,6 +82,22 @@ std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain ch
     return out;
 }
 
+std::vector<scene::Chain> table_chains(const scene::Scene& scene,
+                                       std::vector<std::string>* skipped) {
+    std::vector<scene::Chain> out;
+    for (scene::Chain chain : scene.effects.chains) {
+        if (table::is_two_bounce(chain)) {
+            if (skipped)
+                skipped->push_back(std::string(scene::chain_name(chain)) +
+                                   ": two-bounce chains are not implemented yet; no table");
+            continue;
+        }
+        if (!specular_objects_for(scene, chain).empty())
+            out.push_back(chain);
+    }
+    return out;
+}
+
 TablePlan plan_table(const scene::Scene& scene, const TableSpec& spec,
                      const BoundParams& params) {
     return make_plan(scene, spec, params, specular_objects_for(scene, spec.chain), [&](int o) {
@@ -100,15 +116,8 @@ ScenePlan plan_tables(const scene::Scene& scene) {
                      .first;
         return it->second;
     };
-    for (scene::Chain chain : scene.effects.chains) {
-        if (table::is_two_bounce(chain)) {
-            out.skipped.push_back(std::string(scene::chain_name(chain)) +
-                                  ": two-bounce chains are not implemented yet; no table");
-            continue;
-        }
+    for (scene::Chain chain : table_chains(scene, &out.skipped)) {
         const std::vector<int> objects = specular_objects_for(scene, chain);
-        if (objects.empty())
-            continue;
         for (std::size_t l = 0; l < scene.lights.size(); ++l)
             for (std::size_t r = 0; r < scene.receivers.size(); ++r)
                 out.tables.push_back(make_plan(

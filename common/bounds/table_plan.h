@@ -79,6 +79,13 @@ struct ScenePlan {
 // (R: conductors, T: dielectrics), in object order.
 std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain);
 
+// Returns the chains of scene.effects that get tables: the one-bounce chains (R, T) with
+// specular objects, in scene.effects order. Two-bounce chains are appended to `skipped`
+// (when given) with the reason (not implemented yet). plan_tables makes one table per
+// (chain, light, receiver) of these.
+std::vector<scene::Chain> table_chains(const scene::Scene& scene,
+                                       std::vector<std::string>* skipped);
+
 // Returns the plan of table `spec` of `scene` with bounding parameters `params` (the
 // objects specular_objects_for lists, hashed with scene::hash_mesh), key included.
 TablePlan plan_table(const scene::Scene& scene, const TableSpec& spec,
