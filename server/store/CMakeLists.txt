@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # caustics_store: the SQLite-backed table and mesh store (the only SQLite user).
 add_library(caustics_store STATIC
+  db_lock.cpp
   migrations.cpp
   payload_check.cpp
   sqlite_db.cpp

@@ -5,10 +5,34 @@
 #include <system_error>
 
 namespace caustics::store::sqlite {
+namespace {
+
+// Returns "file:" + `path` percent-encoded (RFC 3986 unreserved characters and '/' kept),
+// for sqlite3_open_v2 with SQLITE_OPEN_URI.
+std::string file_uri(const std::filesystem::path& path) {
+    static constexpr char k_hex[] = "0123456789ABCDEF";
+    const std::string abs = std::filesystem::absolute(path).string();
+    std::string out = "file:";
+    for (unsigned char c : abs) {
+        const bool keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
+                          (c >= '0' && c <= '9') || c == '-' || c == '.' || c == '_' ||
+                          c == '~' || c == '/';
+        if (keep) {
+            out.push_back(static_cast<char>(c));
+        } else {
+            out.push_back('%');
+            out.push_back(k_hex[c >> 4]);
+            out.push_back(k_hex[c & 15]);
+        }
+    }
+    return out;
+}
+
+}  // namespace
 
 Result<std::unique_ptr<Connection>> Connection::open(const std::filesystem::path& path,
                                                      bool read_only, bool create,
-                                                     int busy_timeout_ms) {
+                                                     int busy_timeout_ms, bool immutable) {
     std::error_code ec;
     if ((read_only || !create) && !std::filesystem::exists(path, ec))
         return fail(ErrorCode::not_found, path.string() + ": no such store file");
@@ -16,8 +40,13 @@ Result<std::unique_ptr<Connection>> Connection::open(const std::filesystem::path
     flags |= read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
     if (!read_only && create)
         flags |= SQLITE_OPEN_CREATE;
+    std::string name = path.string();
+    if (read_only && immutable) {
+        flags |= SQLITE_OPEN_URI;
+        name = file_uri(path) + "?immutable=1";
+    }
     sqlite3* db = nullptr;
-    const int rc = sqlite3_open_v2(path.c_str(), &db, flags, nullptr);
+    const int rc = sqlite3_open_v2(name.c_str(), &db, flags, nullptr);
     if (rc != SQLITE_OK) {
         std::string message = path.string() + ": cannot open: " +
                               (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));

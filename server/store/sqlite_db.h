@@ -25,11 +25,14 @@ class Statement;
 class Connection {
   public:
     // Opens `path`. read_only: SQLITE_OPEN_READONLY; else read-write, created when
-    // `create`. Sets busy_timeout and foreign_keys=ON. Fails io_error (not_found when the
-    // file is missing and may not be created).
+    // `create`. immutable (read_only only): the URI parameter immutable=1 — no locks, no
+    // -wal/-shm files opened or created, so a file the user may not write opens; only
+    // for a file no process writes meanwhile. Sets busy_timeout and foreign_keys=ON.
+    // Fails io_error (not_found when the file is missing and may not be created).
     static Result<std::unique_ptr<Connection>> open(const std::filesystem::path& path,
                                                     bool read_only, bool create,
-                                                    int busy_timeout_ms);
+                                                    int busy_timeout_ms,
+                                                    bool immutable = false);
     ~Connection();
     Connection(const Connection&) = delete;
     Connection& operator=(const Connection&) = delete;

@@ -87,8 +87,9 @@ Result<ReaderLease> SqliteStore::Impl::reader() {
             return ReaderLease(this, std::move(connection));
         }
     }
-    CAUSTICS_TRY_ASSIGN(auto connection,
-                        sqlite::Connection::open(path, true, false, options.busy_timeout_ms));
+    CAUSTICS_TRY_ASSIGN(auto connection, sqlite::Connection::open(path, true, false,
+                                                                  options.busy_timeout_ms,
+                                                                  immutable));
     return ReaderLease(this, std::move(connection));
 }
 
@@ -107,8 +108,15 @@ Result<std::unique_ptr<SqliteStore>> SqliteStore::open(const std::filesystem::pa
     if (!options.read_only) {
         CAUSTICS_TRY_ASSIGN(impl->writer, open_writer(path, options));
     } else {
+        // No -wal file: every commit is in the main file and no process has it open for
+        // writing, so it is read as immutable — no -shm/-wal are created, and a file the
+        // user may read but not write (the server's, in its folder) opens (issue 14.9).
+        // With a -wal (a live server, or a crash) the normal read-only open reads it.
+        std::error_code ec;
+        impl->immutable = !std::filesystem::exists(path.string() + "-wal", ec);
         CAUSTICS_TRY_ASSIGN(auto db, sqlite::Connection::open(path, true, false,
-                                                              options.busy_timeout_ms));
+                                                              options.busy_timeout_ms,
+                                                              impl->immutable));
         CAUSTICS_TRY_ASSIGN(const int version, check_schema_version(*db));
         if (version != k_schema_version)
             return fail(ErrorCode::invalid_argument,

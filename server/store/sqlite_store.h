@@ -26,7 +26,9 @@ namespace caustics::store {
 
 struct OpenOptions {
     // Refuse every mutating call (io_error "read-only"); the file is opened with
-    // SQLITE_OPEN_READONLY, never created, migrated or written. For offline inspection.
+    // SQLITE_OPEN_READONLY, never created, migrated or written, and no -wal/-shm file
+    // is left behind: without a -wal file (no live writer) it is opened immutable=1, so a
+    // file the user may only read works too. For offline inspection.
     bool read_only = false;
     // Create the file (and the schema) when it does not exist. Ignored when read_only.
     bool create = true;

@@ -34,6 +34,7 @@ struct SqliteStore::Impl {
     OpenOptions options;
     std::mutex writer_mutex;
     std::unique_ptr<sqlite::Connection> writer;  // null when read-only
+    bool immutable = false;  // read-only on a file with no -wal: immutable=1 readers
     std::mutex pool_mutex;
     std::vector<std::unique_ptr<sqlite::Connection>> idle_readers;
 

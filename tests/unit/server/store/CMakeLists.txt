@@ -6,6 +6,7 @@ caustics_add_unit_test(unit_store_tests
   store_basic_test.cpp
   store_corruption_test.cpp
   store_crash_test.cpp
-  store_jobs_test.cpp)
+  store_jobs_test.cpp
+  store_lock_test.cpp)
 target_link_libraries(unit_store_tests PRIVATE caustics_store SQLite::SQLite3
   PkgConfig::XXHASH)
