@@ -7,7 +7,7 @@ add_subdirectory(net)
 # The flag loop and usage-error reporting shared by the three tools (cli/cli_args.h).
 add_library(caustics_cli_args STATIC cli/cli_args.cpp)
 target_include_directories(caustics_cli_args PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(caustics_cli_args PRIVATE caustics_warnings)
+target_link_libraries(caustics_cli_args PRIVATE caustics_common caustics_warnings)
 
 add_executable(caustics-bounds cli/bounds_main.cpp cli/scene_summary.cpp
   cli/bounds_report.cpp)
@@ -29,7 +29,7 @@ target_link_libraries(caustics-render PRIVATE caustics_net_embedded)
 # server's DB through caustics_store; --server talks caustics.v1 through client/net.
 add_executable(caustics-cache cli/cache_main.cpp cli/cache_commands.cpp cli/cache_admin.cpp
   cli/cache_db_backend.cpp cli/cache_server_backend.cpp cli/cache_server_meshes.cpp
-  cli/cache_format.cpp cli/cache_json.cpp)
+  cli/cache_format.cpp cli/cache_json.cpp cli/cache_jobs.cpp)
 target_link_libraries(caustics-cache PRIVATE caustics_cli_args caustics_store
   caustics_net_admin caustics_common nlohmann_json::nlohmann_json caustics_warnings)
 target_compile_definitions(caustics-cache PRIVATE CAUSTICS_VERSION="${PROJECT_VERSION}")

@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // caustics-server: the long-running precompute cache service (DESIGN.md §2).
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <fstream>
 #include <string_view>
@@ -17,6 +19,7 @@
 #include "server/config/server_config.h"
 #include "server/service/cache_core.h"
 #include "server/service/service_host.h"
+#include "server/store/db_lock.h"
 #include "server/store/sqlite_store.h"
 
 namespace {
@@ -40,6 +43,11 @@ int run(const config::ServerConfig& cfg, std::string token) {
     std::error_code ec;
     if (cfg.db.has_parent_path())
         std::filesystem::create_directories(cfg.db.parent_path(), ec);
+    // One server per DB file, and none while renders use it as their embedded cache:
+    // held until the process ends (server/README.md "One server per DB file").
+    auto db_lock = store::DbLock::acquire(cfg.db, store::LockMode::exclusive);
+    if (!db_lock)
+        return fatal(db_lock.error().message + "; one caustics-server per DB file");
     store::OpenOptions open_options;
     auto store = store::SqliteStore::open(cfg.db, open_options);
     if (!store)
@@ -55,18 +63,42 @@ int run(const config::ServerConfig& cfg, std::string token) {
     if (!recovered)
         return fatal(recovered.error().message);
 
+    // A --port-file that cannot be written fails before serving: scripts wait for it.
+    const std::string port_tmp = cfg.port_file.string() + ".tmp";
+    std::ofstream port_out;
+    if (!cfg.port_file.empty()) {
+        port_out.open(port_tmp, std::ios::trunc);
+        if (!port_out)
+            return fatal("--port-file " + cfg.port_file.string() + ": cannot write " +
+                         port_tmp + ": " + std::strerror(errno));
+    }
     service::HostOptions host_options;
     host_options.listen = cfg.listen;
     host_options.max_message_bytes = cfg.max_message_bytes;
     host_options.max_mesh_bytes = cfg.max_mesh_bytes;
     host_options.token = std::move(token);
+    host_options.max_idle_ms = cfg.idle_timeout_seconds * 1000;
     auto host = service::ServiceHost::start(core, host_options);
-    if (!host)
+    if (!host) {
+        if (port_out.is_open()) {
+            port_out.close();
+            std::filesystem::remove(port_tmp, ec);
+        }
         return fatal(host.error().message);
+    }
     if (!cfg.port_file.empty()) {
-        const auto tmp = cfg.port_file.string() + ".tmp";
-        std::ofstream(tmp) << (*host)->port() << "\n";
-        std::filesystem::rename(tmp, cfg.port_file, ec);  // readers never see it half-written
+        port_out << (*host)->port() << "\n";
+        port_out.close();
+        if (!port_out) {
+            std::filesystem::remove(port_tmp, ec);
+            return fatal("--port-file " + port_tmp + ": write failed");
+        }
+        std::filesystem::rename(port_tmp, cfg.port_file, ec);  // never seen half-written
+        if (ec) {
+            std::filesystem::remove(port_tmp, ec);
+            return fatal("--port-file " + cfg.port_file.string() + ": cannot rename " +
+                         port_tmp + " onto it: " + ec.message());
+        }
     }
     const int threads = cfg.threads > 0 ? cfg.threads : default_thread_count();
     log::info(fmt::format("listening on {} (port {}), db {}, {} bounder threads, max-jobs {}, "
@@ -133,6 +165,8 @@ int main(int argc, char** argv) {
             if (!t)
                 return fatal(t.error().message);
             token = std::move(*t);
+            if (auto warning = config::token_file_warning(cfg.token_file))
+                log::warn(*warning);
         }
         return run(cfg, std::move(token));
     } catch (const std::exception& e) {

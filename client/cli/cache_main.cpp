@@ -10,6 +10,7 @@
 #include "client/cli/cache_backend.h"
 #include "client/cli/cache_commands.h"
 #include "client/cli/cache_format.h"
+#include "client/cli/cache_jobs.h"
 #include "client/cli/cache_server_meshes.h"
 #include "client/cli/cli_args.h"
 #include "server/config/token_file.h"
@@ -33,6 +34,11 @@ Commands:
   evict --older-than DURATION  remove tables not accessed for DURATION (30d, 12h, 90m,
                                45s, 2w, or sums like 1d12h) and meshes nothing uses
   export KEY --csv OUT.csv     write the table's entries as caustics-bounds CSV
+  jobs                         (--db only) precompute job rows: state, attempts, progress;
+                               unfinished ones are stale when no live process holds the DB
+  jobs --drop KEY              (--db only) remove one job row
+  jobs --drop --stale          (--db only) remove every unfinished job row; refused (exit 1)
+                               while a server or render holds the DB (DB.lock)
 KEY is 32 hex digits or a unique prefix of at least 4.
 
 Common options:
@@ -40,7 +46,8 @@ Common options:
   --server H:P     talk to a live caustics-server
   --token-file F   with --server: send the shared secret in file F (as the server's
                    --token-file: its first line, at least 16 characters)
-  --json           machine-readable output (ls, show, stats, verify, evict --older-than)
+  --json           machine-readable output (ls, show, stats, verify, jobs,
+                   evict --older-than)
   --dry-run        evict: only print what would be removed
 
 Options for scripting or debugging:
@@ -57,6 +64,7 @@ struct Options {
     std::optional<std::string> token_file;
     std::optional<std::string> older_than_text;
     caustics::cli::CacheCommand command;
+    caustics::cli::JobsCommand jobs;
 };
 
 Options parse_options(int argc, char** argv) {
@@ -66,7 +74,7 @@ Options parse_options(int argc, char** argv) {
         args.answer_help_or_version();
         const std::string_view arg = args.arg();
         if (arg == "--server") {
-            o.server = args.value();
+            o.server = args.host_port();
         } else if (arg == "--db") {
             o.db = args.value();
         } else if (arg == "--token-file") {
@@ -79,6 +87,12 @@ Options parse_options(int argc, char** argv) {
             o.older_than_text = args.value();
         } else if (arg == "--csv") {
             o.command.csv = args.value();
+        } else if (arg == "--drop") {
+            const std::string_view v = args.value();
+            if (v == "--stale")
+                o.jobs.drop_stale = true;
+            else
+                o.jobs.drop = std::string(v);
         } else {
             args.reject_unknown_option();
             if (o.command.name.empty())
@@ -93,7 +107,7 @@ Options parse_options(int argc, char** argv) {
         args.usage_error("--token-file only applies to --server");
     auto& c = o.command;
     if (c.name.empty())
-        args.usage_error("no command given (ls, show, stats, verify, evict, export)");
+        args.usage_error("no command given (ls, show, stats, verify, evict, export, jobs)");
     auto max_args = [&](std::size_t n) {
         if (c.args.size() > n)
             args.usage_error(c.name + ": unexpected argument '" + c.args[n] + "'");
@@ -129,10 +143,19 @@ Options parse_options(int argc, char** argv) {
             args.usage_error("export needs --csv OUT.csv");
         if (c.json)
             args.usage_error("--json does not apply to export");
+    } else if (c.name == "jobs") {
+        max_args(0);
+        if (o.server)
+            args.usage_error("jobs works offline only (--db PATH)");
+        if ((o.jobs.drop || o.jobs.drop_stale) && c.json)
+            args.usage_error("--json applies to the jobs listing, not to --drop");
+        o.jobs.json = c.json;
     } else {
         args.usage_error("unknown command '" + c.name +
-                         "' (ls, show, stats, verify, evict, export)");
+                         "' (ls, show, stats, verify, evict, export, jobs)");
     }
+    if ((o.jobs.drop || o.jobs.drop_stale) && c.name != "jobs")
+        args.usage_error("--drop only applies to jobs");
     if (c.dry_run && c.name != "evict")
         args.usage_error("--dry-run only applies to evict");
     if (o.older_than_text && c.name != "evict")
@@ -147,6 +170,8 @@ Options parse_options(int argc, char** argv) {
 int main(int argc, char** argv) {
     const Options options = parse_options(argc, argv);
     const auto& command = options.command;
+    if (command.name == "jobs")
+        return caustics::cli::run_jobs(*options.db, options.jobs, std::cout, std::cerr);
     // Offline, only a real eviction opens the file writable.
     const bool writable = command.name == "evict" && !command.dry_run;
     std::string token;

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "common/util/host_port.h"
+
 namespace caustics::cli {
 
 ArgReader::ArgReader(const char* tool, const char* usage, const char* version, int argc,
@@ -45,6 +47,14 @@ long long ArgReader::integer(long long lo, long long hi) {
         usage_error(std::string(m_arg) + " expects an integer in [" + std::to_string(lo) +
                     ", " + std::to_string(hi) + "], got '" + text + "'");
     return parsed;
+}
+
+std::string ArgReader::host_port() {
+    const char* text = value();
+    auto parsed = parse_host_port(text, 1);
+    if (!parsed)
+        usage_error(std::string(m_arg) + ": " + parsed.error().message);
+    return text;
 }
 
 std::uint64_t ArgReader::unsigned_integer() {

@@ -46,6 +46,9 @@ class ArgReader {
     // Returns value() as a decimal integer in [lo, hi]; usage error
     // "FLAG expects an integer in [LO, HI], got 'TEXT'" otherwise.
     long long integer(long long lo, long long hi);
+    // Returns value() when it is HOST:PORT (common/util/host_port.h: port 1..65535, IPv6
+    // in brackets); usage error "FLAG: 'TEXT' is not HOST:PORT: WHY" otherwise.
+    std::string host_port();
     // Returns value() as a decimal integer in [0, 2^64 - 1]; usage error
     // "FLAG expects a non-negative integer, got 'TEXT'" otherwise.
     std::uint64_t unsigned_integer();

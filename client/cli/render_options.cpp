@@ -115,7 +115,7 @@ RenderOptions parse_render_options(int argc, char** argv) {
         if (arg == "--out") {
             o.out_path = args.value();
         } else if (arg == "--server") {
-            o.server = RemoteService{args.value(), std::nullopt};
+            o.server = RemoteService{args.host_port(), std::nullopt};
         } else if (arg == "--token-file") {
             token_file = args.value();
         } else if (arg == "--require-server") {

@@ -3,20 +3,23 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <optional>
 #include <system_error>
 
 #include <grpcpp/grpcpp.h>
 
 #include "server/service/cache_core.h"
 #include "server/service/service_host.h"
+#include "server/store/db_lock.h"
 #include "server/store/sqlite_store.h"
 
 namespace caustics::net {
 
 // Declared in destruction order: the host stops first, then the scheduler (inside the
-// core) waits for its jobs, then the store closes.
+// core) waits for its jobs, then the store closes, then the DB lock is released.
 struct EmbeddedService::State {
     std::filesystem::path db_path;
+    std::optional<store::DbLock> lock;  // shared: renders share a DB, a server excludes
     std::unique_ptr<store::SqliteStore> store;
     std::unique_ptr<service::CacheCore> core;
     std::unique_ptr<service::ServiceHost> host;
@@ -45,6 +48,14 @@ Result<std::unique_ptr<EmbeddedService>> EmbeddedService::start(
             return fail(ErrorCode::io_error, "cache folder " + folder.string() +
                                                  ": cannot create it: " + ec.message());
     }
+    // Shared with other embedded renders; refused while a caustics-server holds the file
+    // (the caller falls back or fails, render_tables.cpp).
+    auto lock = store::DbLock::acquire(state->db_path, store::LockMode::shared);
+    if (!lock)
+        return fail(lock.error().code, lock.error().message +
+                                           "; render through it with --server, or pick "
+                                           "another --cache-db");
+    state->lock.emplace(std::move(*lock));
     store::OpenOptions open;
     open.create = true;
     CAUSTICS_TRY_ASSIGN(state->store, store::SqliteStore::open(state->db_path, open));
@@ -52,8 +63,9 @@ Result<std::unique_ptr<EmbeddedService>> EmbeddedService::start(
     core_options.scheduler.threads = options.threads;
     core_options.scheduler.max_jobs = std::max(1, options.max_jobs);
     core_options.scheduler.producer = "caustics-render (embedded)";
+    // No recover(): the DB's unfinished jobs belong to other renders (live, or killed:
+    // stale until `caustics-cache jobs --drop --stale`), never run or waited for here.
     state->core = std::make_unique<service::CacheCore>(*state->store, core_options);
-    CAUSTICS_TRY(state->core->recover());
     service::HostOptions host_options;
     host_options.listen = options.listen;
     CAUSTICS_TRY_ASSIGN(state->host, service::ServiceHost::start(*state->core, host_options));

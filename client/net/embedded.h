@@ -28,9 +28,11 @@ struct EmbeddedOptions {
 
 class EmbeddedService {
   public:
-    // Opens (creating the file and its folder when needed) the SQLite store, restarts
-    // jobs an earlier run left unfinished, and starts the service. Fails io_error when
-    // the folder or file cannot be created or opened (or the address not bound),
+    // Opens (creating the file and its folder when needed) the SQLite store under a
+    // shared DB lock (store::DbLock) and starts the service. Runs only the jobs its own
+    // clients submit: unfinished job rows of other processes are never run or waited for.
+    // Fails io_error when the folder or file cannot be created or opened, when a
+    // caustics-server holds the DB (exclusive lock) or the address cannot be bound;
     // invalid_argument when the file's schema is newer than this program's.
     static Result<std::unique_ptr<EmbeddedService>> start(const EmbeddedOptions& options);
     // Stops the service (in-flight calls get 2 s), waits for running jobs, closes the DB.

@@ -1,2 +1,2 @@
 # SPDX-License-Identifier: Apache-2.0
-target_sources(caustics_common PRIVATE log.cpp progress.cpp)
+target_sources(caustics_common PRIVATE host_port.cpp log.cpp progress.cpp)

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 
+#include "common/util/host_port.h"
 #include "server/config/token_file.h"
 
 namespace caustics::config {
@@ -65,13 +66,17 @@ The caustics precompute cache service: stores meshes by content hash, computes b
 tables in a job queue, serves them over gRPC (caustics.v1.CacheService, health, reflection).
 
 Common options:
-  --listen ADDR          gRPC address (default 127.0.0.1:50051; 127.0.0.1:0 = any free
-                         port; unix:/path.sock). Non-loopback needs --allow-remote and
-                         --token-file
+  --listen ADDR          gRPC address HOST:PORT (default 127.0.0.1:50051; port 0 = any
+                         free port; IPv6 in brackets: [::1]:50051; or unix:/path.sock).
+                         Non-loopback needs --allow-remote and --token-file. A port
+                         another process listens on is an error (exit 1)
   --db PATH              SQLite cache file on local disk (default
-                         $XDG_CACHE_HOME/caustics/cache.db)
-  -t, --threads N        bounder threads per job (default: all cores)
+                         $XDG_CACHE_HOME/caustics/cache.db). One server per file: a DB
+                         another server (or a render's embedded cache) holds is refused
+                         (lock file PATH.lock)
+  -t, --threads N        bounder threads per job, 1..4096 (default: all cores)
   --token-file PATH      shared secret; clients send "authorization: Bearer <token>"
+                         (warning when others may read the file)
   --allow-remote         permit listening on non-loopback addresses (0.0.0.0, [::], ...)
   -h, --help             this text
   --version              print the version
@@ -83,11 +88,16 @@ Limits:
   --max-queued N         jobs waiting at most; more get RESOURCE_EXHAUSTED (default 256)
   --grace SECONDS        on SIGTERM/SIGINT, how long running jobs may finish (default 30);
                          unfinished ones restart on the next start
+  --idle-timeout SECONDS close a client connection that made no call for SECONDS
+                         (default 600; 0 = never); clients reconnect on their next call.
+                         Keepalive pings every 120 s drop peers silent for 20 s more
 
 Options for scripting or debugging:
-  --port-file PATH       write the bound TCP port there once listening (for 127.0.0.1:0)
+  --port-file PATH       write the bound TCP port there once listening (for 127.0.0.1:0);
+                         a path that cannot be written is an error (exit 1)
   -v, --verbose          debug logs
-  -q, --quiet            warnings and errors only
+  -q, --quiet            warnings and errors only, plus one progress line a minute
+                         while a job runs (so a long precompute shows a sign of life)
 )";
 }
 
@@ -97,6 +107,14 @@ Result<Action> parse_server_args(std::span<const std::string_view> args, ServerC
         {"--listen", [&](std::string_view v) -> Result<void> {
              if (v.empty())
                  return usage_error("--listen: empty address");
+             const bool unix_socket = v.starts_with("unix:") || v.starts_with("unix-abstract:");
+             if (!unix_socket) {
+                 // Port 0 = any free port; no default port (gRPC would pick 443).
+                 if (auto parsed = parse_host_port(v, 0); !parsed)
+                     return usage_error("--listen: " + parsed.error().message);
+             } else if (v.substr(v.find(':') + 1).empty()) {
+                 return usage_error("--listen: '" + std::string(v) + "' names no socket");
+             }
              c.listen = std::string(v);
              return {};
          }},
@@ -107,7 +125,9 @@ Result<Action> parse_server_args(std::span<const std::string_view> args, ServerC
              return {};
          }},
         {"--threads", [&](std::string_view v) -> Result<void> {
-             CAUSTICS_TRY_ASSIGN(const long n, parse_int("--threads", v, 0, 4096));
+             // The clients' rule (caustics-render, caustics-bounds): 1..4096; the default
+             // (no flag) is all cores.
+             CAUSTICS_TRY_ASSIGN(const long n, parse_int("--threads", v, 1, 4096));
              c.threads = static_cast<int>(n);
              return {};
          }},
@@ -140,6 +160,11 @@ Result<Action> parse_server_args(std::span<const std::string_view> args, ServerC
          }},
         {"--port-file", [&](std::string_view v) -> Result<void> {
              c.port_file = std::filesystem::path(v);
+             return {};
+         }},
+        {"--idle-timeout", [&](std::string_view v) -> Result<void> {
+             CAUSTICS_TRY_ASSIGN(const long n, parse_int("--idle-timeout", v, 0, 86'400));
+             c.idle_timeout_seconds = static_cast<int>(n);
              return {};
          }},
         {"--grace", [&](std::string_view v) -> Result<void> {
@@ -231,6 +256,15 @@ Result<void> check_listen_policy(const ServerConfig& c) {
 
 Result<std::string> load_token(const std::filesystem::path& path) {
     return read_token_file(path);
+}
+
+std::optional<std::string> token_file_warning(const std::filesystem::path& path) {
+    std::error_code ec;
+    const auto perms = std::filesystem::status(path, ec).permissions();
+    if (ec || (perms & std::filesystem::perms::others_read) == std::filesystem::perms::none)
+        return std::nullopt;
+    return "--token-file " + path.string() +
+           ": every user of this machine may read the shared secret; chmod 600 it";
 }
 
 }  // namespace caustics::config

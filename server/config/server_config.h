@@ -19,7 +19,7 @@ inline constexpr std::string_view k_default_listen = "127.0.0.1:50051";
 struct ServerConfig {
     std::string listen{k_default_listen};  // gRPC address
     std::filesystem::path db;              // SQLite file (default: default_db_path())
-    int threads = 0;                       // bounder threads per job; 0 = all cores
+    int threads = 0;                       // bounder threads per job; 0 (no flag) = all cores
     int max_jobs = 1;                      // jobs running at once
     std::size_t max_queued = 256;          // queued jobs at most
     std::uint64_t max_mesh_bytes = std::uint64_t{256} << 20;
@@ -28,6 +28,7 @@ struct ServerConfig {
     std::string token;                     // its contents (load_token)
     bool allow_remote = false;             // permit non-loopback listen addresses
     double grace_seconds = 30.0;           // shutdown: how long running jobs may finish
+    int idle_timeout_seconds = 600;        // close connections idle this long; 0 = never
     int verbosity = 0;                     // -v: debug logs; -q: warnings only (-1)
     std::filesystem::path port_file;       // when set: the bound port is written there
 };
@@ -59,5 +60,9 @@ Result<void> check_listen_policy(const ServerConfig& config);
 // surrounding whitespace trimmed. Fails io_error when unreadable, invalid_argument when
 // empty or shorter than 16 characters.
 Result<std::string> load_token(const std::filesystem::path& path);
+
+// Returns a warning when the token file at `path` may be read by users other than its
+// owner and group (mode o+r), else nullopt.
+std::optional<std::string> token_file_warning(const std::filesystem::path& path);
 
 }  // namespace caustics::config

@@ -88,8 +88,9 @@ Result<Submission> Scheduler::submit(const TableKey& key, const SliceSpec& slice
     const std::string spec = slice_to_json(slice);
     row.spec.assign(spec.begin(), spec.end());
     row.mesh_hashes = slice_mesh_hashes(slice);
-    CAUSTICS_TRY(m_store.enqueue_job(row));
+    CAUSTICS_TRY_ASSIGN(const store::EnqueueResult enqueued, m_store.enqueue_job(row));
     auto job = std::make_shared<Job>();
+    job->owns_row = enqueued.created;
     job->id = m_next_id++;
     job->key = key;
     job->slice = slice;
@@ -154,9 +155,14 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
         std::lock_guard<std::mutex> lock(m_write_mutex);
         if (m_abandoned)
             return;
-        if (auto started = m_store.start_job(job->key); !started)
-            log::warn(fmt::format("job {} table {}: {}", job->id, key,
-                                  started.error().message));
+        // A row this scheduler did not create (another process's job for the same key,
+        // live or dead) is left alone: this job computes the table itself, and storing it
+        // completes that row too (put_table).
+        if (job->owns_row) {
+            if (auto started = m_store.start_job(job->key); !started)
+                log::warn(fmt::format("job {} table {}: {}", job->id, key,
+                                      started.error().message));
+        }
     }
     std::shared_ptr<const scene::Scene> scene = job->scene;
     if (!scene) {
@@ -226,8 +232,11 @@ void Scheduler::finish(const std::shared_ptr<Job>& job, JobPhase phase, std::str
         std::lock_guard<std::mutex> lock(m_write_mutex);
         if (m_abandoned)
             return;
-        if (auto r = m_store.fail_job(job->key, error); !r)
+        if (!job->owns_row) {
+            // Another process's row for this key: not ours to mark failed.
+        } else if (auto r = m_store.fail_job(job->key, error); !r) {
             log::error(fmt::format("job {}: {}", job->id, r.error().message));
+        }
     }
     std::lock_guard<std::mutex> lock(m_mutex);
     job->final_ms = ms_since(job->started);

@@ -25,6 +25,7 @@ struct Scheduler::Job {
     TableKey key{};
     SliceSpec slice;
     std::shared_ptr<const scene::Scene> scene;  // null for recovered jobs until they run
+    bool owns_row = true;  // false: the store's job row was another process's (submit)
     JobPhase phase = JobPhase::queued;
     std::atomic<std::uint64_t> done{0};
     std::uint64_t total = 0;

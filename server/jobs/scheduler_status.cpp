@@ -110,8 +110,8 @@ void Scheduler::on_triangles_done(Job& job, std::uint64_t done) {
 
 void Scheduler::write_progress(Job& job) {
     const std::uint64_t done = job.done.load(std::memory_order_relaxed);
-    if (job.total == 0)
-        return;
+    if (job.total == 0 || !job.owns_row)
+        return;  // no row of ours to record it in
     std::lock_guard<std::mutex> lock(m_write_mutex);
     if (m_abandoned)
         return;  // shutting down past the grace period: the store is not ours any more

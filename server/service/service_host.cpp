@@ -22,11 +22,20 @@ Result<std::unique_ptr<ServiceHost>> ServiceHost::start(CacheCore& core,
     if (!options.listen.empty())
         builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &port);
     builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+    // gRPC sets SO_REUSEPORT by default: a second server on a busy port would then start
+    // and the kernel would split the connections between the two (issue 14.2).
+    builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+    if (options.max_idle_ms > 0)
+        builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, options.max_idle_ms);
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, options.keepalive_ms);
+    builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, options.keepalive_timeout_ms);
+    builder.AddChannelArgument(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
     builder.RegisterService(host->m_service.get());
     host->m_server = builder.BuildAndStart();
     if (!host->m_server || (!options.listen.empty() && port == 0))
         return fail(ErrorCode::io_error, "cannot listen on " + options.listen +
-                                             " (address in use or invalid?)");
+                                             ": address in use (or not an address of this "
+                                             "machine)");
     host->m_port = options.listen.rfind("unix:", 0) == 0 ? 0 : port;
     return host;
 }

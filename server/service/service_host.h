@@ -33,12 +33,20 @@ struct HostOptions {
     std::uint64_t max_mesh_bytes = std::uint64_t{256} << 20;
     // Shared secret required in "authorization: Bearer <token>"; empty = none.
     std::string token;
+    // A connection with no call for this long is closed (GOAWAY; clients reconnect on
+    // their next call): GRPC_ARG_MAX_CONNECTION_IDLE_MS. 0 = never.
+    int max_idle_ms = 10 * 60 * 1000;
+    // Keepalive pings to each client this often, a peer silent this long after a ping is
+    // dropped (half-open connections, even during a long WatchJob stream).
+    int keepalive_ms = 2 * 60 * 1000;
+    int keepalive_timeout_ms = 20 * 1000;
 };
 
 class ServiceHost {
   public:
-    // Builds and starts the server over `core` (which must outlive it). Fails io_error
-    // when the address cannot be bound.
+    // Builds and starts the server over `core` (which must outlive it). The port is bound
+    // without SO_REUSEPORT, so an address another process listens on fails. Fails
+    // io_error when the address cannot be bound ("address in use").
     static Result<std::unique_ptr<ServiceHost>> start(CacheCore& core,
                                                       const HostOptions& options);
     // Shuts down (deadline now) if still running.

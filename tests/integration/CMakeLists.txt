@@ -41,6 +41,14 @@ add_test(NAME cache_cli
           $<TARGET_FILE:caustics-bounds> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cache_cli PROPERTIES LABELS integration TIMEOUT 600)
 
+# caustics-cache --db on a DB the user may read but not write (0444 file, 0555 folder; as
+# root through setpriv as nobody): every read-only command works, no file appears.
+add_test(NAME cache_readonly
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cache_readonly_test.sh
+          $<TARGET_FILE:caustics-cache> $<TARGET_FILE:caustics-cache-fixture>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(cache_readonly PROPERTIES LABELS integration TIMEOUT 300)
+
 # The worker's cache flow (client/net) against the real service library on a loopback
 # port and a SQLite file in a temp dir: miss then hit, bit-equal tables, uploads of
 # missing meshes only, resume after a dropped connection, failures, embedded mode.
@@ -63,6 +71,14 @@ add_test(NAME worker_render
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-server>
           $<TARGET_FILE:caustics-cache> ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(worker_render PROPERTIES LABELS integration TIMEOUT 300)
+
+# Who may use a DB file: a render killed mid-precompute leaves a stale job that the next
+# render neither runs nor waits for and caustics-cache jobs drops; server vs render locks.
+add_test(NAME db_owner
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/db_owner_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-server>
+          $<TARGET_FILE:caustics-cache> ${CAUSTICS_TEST_MESHES_DIR})
+set_tests_properties(db_owner PROPERTIES LABELS integration TIMEOUT 300)
 
 # caustics-cache --server against a caustics-server process on an ephemeral loopback port
 # (its DB filled by caustics-cache-fixture), every command checked against --db.

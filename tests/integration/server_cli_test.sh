@@ -2,7 +2,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # Command-line test of caustics-server: --help and --version, usage errors (exit 1 with a
 # "caustics-server:" message), the listen policy (no 0.0.0.0 without --allow-remote and a
-# token file), a start on an ephemeral loopback port, and a clean SIGTERM shutdown.
+# token file), --listen HOST:PORT checks, an unwritable --port-file, the warning for a
+# world-readable token file, a start on an ephemeral loopback port, a second server on
+# its port or its DB refused, and a clean SIGTERM shutdown.
 #
 # usage: server_cli_test.sh CAUSTICS_SERVER
 # Every check runs; the script exits 1 at the end if any failed.
@@ -42,6 +44,17 @@ expect_error "unknown option" "unknown option '--bogus'" --bogus
 expect_error "missing value" "--db: missing value" --db
 expect_error "bad number" "--threads: expected an integer" --threads many
 expect_error "bad size" "--max-mesh-bytes: expected a size" --max-mesh-bytes 12X
+# One --threads rule in the three tools: 1..4096, no flag = all cores.
+expect_error "--threads 0" "--threads: expected an integer in \[1, 4096\]" --threads 0
+# --listen is HOST:PORT (common/util/host_port.h): no default port, ports up to 65535.
+expect_error "port out of range" "port 99999 is not in \[0, 65535\]" --listen 127.0.0.1:99999
+expect_error "missing port" "missing the :PORT" --listen 127.0.0.1
+expect_error "not an address" "'bogus' is not HOST:PORT" --listen bogus
+expect_error "IPv6 without brackets" "goes in brackets" --listen ::1:50051
+expect_error "bad host" "is not a host name" --listen 'a b:1'
+expect_error "unwritable --port-file" "--port-file $WORK/no/such/dir/port: cannot write" \
+    --listen 127.0.0.1:0 --db "$WORK/pf.db" --port-file "$WORK/no/such/dir/port"
+grep -q "listening" "$WORK/err" && fail "unwritable --port-file: the server started listening"
 expect_error "0.0.0.0 refused" "not a loopback address" --listen 0.0.0.0:50051 --db "$WORK/a.db"
 expect_error "LAN address refused" "not a loopback address" --listen 192.168.1.2:1 --db "$WORK/a.db"
 expect_error "remote needs a token" "needs --token-file" --listen 0.0.0.0:50051 --allow-remote \
@@ -57,6 +70,17 @@ expect_error "unopenable db" "caustics-server: error:" --listen 127.0.0.1:0 --db
 
 # A real start on an ephemeral port, then SIGTERM.
 printf 'a-token-of-at-least-16-chars\n' >"$WORK/good.token"
+chmod 600 "$WORK/good.token"
+# A token file every user may read: a warning at start (the server still starts).
+cp "$WORK/good.token" "$WORK/open.token"
+chmod 644 "$WORK/open.token"
+"$SERVER" --listen 127.0.0.1:0 --db "$WORK/warn.db" --port-file "$WORK/wport" \
+    --token-file "$WORK/open.token" 2>"$WORK/wlog" &
+wpid=$!
+for _ in $(seq 1 500); do [[ -s $WORK/wport ]] && break; sleep 0.02; done
+kill -TERM "$wpid"; wait "$wpid"
+grep -q "open.token: every user of this machine may read the shared secret" "$WORK/wlog" ||
+    fail "no warning for a world-readable token file: $(cat "$WORK/wlog")"
 "$SERVER" --listen 127.0.0.1:0 --db "$WORK/cache.db" --port-file "$WORK/port" \
     --token-file "$WORK/good.token" 2>"$WORK/log" &
 pid=$!
@@ -69,6 +93,18 @@ if [[ -s $WORK/port ]]; then
     [[ -e $WORK/cache.db ]] || fail "no DB file created"
 else
     fail "the server did not write its port: $(cat "$WORK/log")"
+fi
+grep -q "every user of this machine may read" "$WORK/log" &&
+    fail "a warning for a token file only its owner reads"
+
+# While it runs: a second server on its port, or on its DB, is refused (exit 1).
+if [[ -n ${port:-} ]]; then
+    expect_error "second server on a port in use" "address in use" \
+        --listen "127.0.0.1:$port" --db "$WORK/other.db"
+    grep -q "listening" "$WORK/err" && fail "the second server on port $port says listening"
+    expect_error "second server on a DB in use" "in use by another process" \
+        --listen 127.0.0.1:0 --db "$WORK/cache.db"
+    grep -q "restarted" "$WORK/err" && fail "the second server on the DB restarted jobs"
 fi
 kill -TERM "$pid"
 wait "$pid"
