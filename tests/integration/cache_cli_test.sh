@@ -238,6 +238,19 @@ expect_in missing_db missing_db.err "caustics-cache: error:"
 [[ ! -e $WORK/absent.db ]] && pass || fail "missing_db: the file was created"
 run server 1 --server 127.0.0.1:1 ls
 expect_in server server.err "caustics-cache: error:"
+# --server is HOST:PORT (common/util/host_port.h): malformed is a usage error (exit 2).
+run server_bogus 2 --server bogus ls
+expect_in server_bogus server_bogus.err "--server: 'bogus' is not HOST:PORT: missing the :PORT"
+run server_port 2 --server 127.0.0.1:99999 ls
+expect_in server_port server_port.err "port 99999 is not in [1, 65535]"
+run server_zero 2 --server 127.0.0.1:0 ls
+run server_v6 1 --server "[::1]:1" ls  # well-formed: a connection error, not usage
+# jobs works offline only, and --drop belongs to it.
+run jobs_server 2 --server 127.0.0.1:1 jobs
+expect_in jobs_server jobs_server.err "jobs works offline only"
+run drop_ls 2 --db "$DB" ls --drop --stale
+run jobs_list 0 --db "$DB" jobs
+expect_in jobs_list jobs_list.out "jobs in db"
 cp "$DB" future.db
 sqlite3 future.db "PRAGMA user_version = 9"
 run future_schema 1 --db future.db ls

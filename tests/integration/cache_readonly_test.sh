@@ -54,10 +54,10 @@ before=$(sha256sum ro/cache.db | cut -d' ' -f1)
 ro() {
     local name=$1
     shift
-    if ! "${as_user[@]}" "$CACHE" --db "$WORK/ro/cache.db" "$@" >"out/$name.out" \
-            2>"out/$name.err"; then
-        fail "$name ($*): exit $?: $(head -c 300 "out/$name.err")"
-    fi
+    local rc=0
+    "${as_user[@]}" "$CACHE" --db "$WORK/ro/cache.db" "$@" >"out/$name.out" \
+        2>"out/$name.err" || rc=$?
+    [[ $rc -eq 0 ]] || fail "$name ($*): exit $rc: $(head -c 300 "out/$name.err")"
 }
 ro ls ls
 ro ls_json ls --json

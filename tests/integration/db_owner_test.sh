@@ -61,7 +61,7 @@ slow_pid=$!
 pids+=("$slow_pid")
 check "the slow render reaches its precompute" wait_running "$db"
 # While it runs: a server on its DB is refused (the render holds a shared lock).
-"$server" --listen 127.0.0.1:0 --db "$db" >busy.out 2>busy.err
+timeout 60 "$server" --listen 127.0.0.1:0 --db "$db" >busy.out 2>busy.err  # 124: it served
 rc=$?
 check "a server on a DB a live render uses: exit 1" test $rc -eq 1
 check "... says the DB is in use" grep -q 'in use by another process' busy.err
@@ -105,7 +105,7 @@ check "jobs --drop KEY of no job: exit 1" bash -c "test $rc -eq 1 && grep -q 'no
 pids+=("$!")
 for _ in $(seq 1 400); do [ -s "$tmp/port" ] && break; sleep 0.05; done
 check "a server starts on the DB once no render uses it" test -s "$tmp/port"
-"$server" --listen 127.0.0.1:0 --db "$db" >second.out 2>second.err
+timeout 60 "$server" --listen 127.0.0.1:0 --db "$db" >second.out 2>second.err
 rc=$?
 check "a second server on the same DB: exit 1, in use" bash -c \
     "test $rc -eq 1 && grep -q 'in use by another process' second.err"

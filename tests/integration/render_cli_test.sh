@@ -227,6 +227,14 @@ bad gammamode 2 '--gamma-mode expected-samples needs --gamma' scene.json --out b
 bad folder 1 'folder nowhere does not exist' scene.json --out nowhere/bad.exr
 bad server 1 'require-server' scene.json --out bad.exr -q --server 127.0.0.1:1 \
     --require-server
+# --server is HOST:PORT (common/util/host_port.h): a malformed one is a usage error, not a
+# silent in-process fallback.
+bad server_bogus 2 "--server: 'bogus' is not HOST:PORT" scene.json --out bad.exr -q \
+    --server bogus
+bad server_port 2 "port 99999 is not in \[1, 65535\]" scene.json --out bad.exr -q \
+    --server 127.0.0.1:99999
+bad server_noport 2 "missing the :PORT" scene.json --out bad.exr -q --server localhost
+bad server_v6 2 "in brackets" scene.json --out bad.exr -q --server ::1:50051
 # A failed run keeps an existing output file as it was.
 cp bounded.exr keep.exr
 run clobber nothere.json --out keep.exr -q

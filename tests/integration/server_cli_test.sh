@@ -23,11 +23,14 @@ trap cleanup EXIT
 failures=0
 fail() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
 
-# expect_error NAME PATTERN ARGS...: exit 1, stderr matches PATTERN.
+export XDG_CACHE_HOME=$WORK/xdg HOME=$WORK  # never the user's default cache DB
+
+# expect_error NAME PATTERN ARGS...: exit 1, stderr matches PATTERN. A server that starts
+# instead of refusing is stopped after 60 s (exit 124 then: a failed check, not a hang).
 expect_error() {
     local name=$1 pattern=$2
     shift 2
-    "$SERVER" "$@" >"$WORK/out" 2>"$WORK/err"
+    timeout 60 "$SERVER" "$@" >"$WORK/out" 2>"$WORK/err"
     local rc=$?
     [[ $rc -eq 1 ]] || fail "$name: exit $rc, expected 1"
     grep -q -- "$pattern" "$WORK/err" || fail "$name: stderr lacks '$pattern': $(cat "$WORK/err")"
@@ -45,13 +48,15 @@ expect_error "missing value" "--db: missing value" --db
 expect_error "bad number" "--threads: expected an integer" --threads many
 expect_error "bad size" "--max-mesh-bytes: expected a size" --max-mesh-bytes 12X
 # One --threads rule in the three tools: 1..4096, no flag = all cores.
-expect_error "--threads 0" "--threads: expected an integer in \[1, 4096\]" --threads 0
+expect_error "--threads 0" "--threads: expected an integer in \[1, 4096\]" --threads 0 \
+    --listen 127.0.0.1:0 --db "$WORK/t.db"
 # --listen is HOST:PORT (common/util/host_port.h): no default port, ports up to 65535.
-expect_error "port out of range" "port 99999 is not in \[0, 65535\]" --listen 127.0.0.1:99999
-expect_error "missing port" "missing the :PORT" --listen 127.0.0.1
-expect_error "not an address" "'bogus' is not HOST:PORT" --listen bogus
-expect_error "IPv6 without brackets" "goes in brackets" --listen ::1:50051
-expect_error "bad host" "is not a host name" --listen 'a b:1'
+expect_error "port out of range" "port 99999 is not in \[0, 65535\]" --listen 127.0.0.1:99999 \
+    --db "$WORK/t.db"
+expect_error "missing port" "missing the :PORT" --listen 127.0.0.1 --db "$WORK/t.db"
+expect_error "not an address" "'bogus' is not HOST:PORT" --listen bogus --db "$WORK/t.db"
+expect_error "IPv6 without brackets" "goes in brackets" --listen ::1:50051 --db "$WORK/t.db"
+expect_error "bad host" "is not a host name" --listen 'a b:1' --db "$WORK/t.db"
 expect_error "unwritable --port-file" "--port-file $WORK/no/such/dir/port: cannot write" \
     --listen 127.0.0.1:0 --db "$WORK/pf.db" --port-file "$WORK/no/such/dir/port"
 grep -q "listening" "$WORK/err" && fail "unwritable --port-file: the server started listening"
@@ -104,7 +109,7 @@ if [[ -n ${port:-} ]]; then
     grep -q "listening" "$WORK/err" && fail "the second server on port $port says listening"
     expect_error "second server on a DB in use" "in use by another process" \
         --listen 127.0.0.1:0 --db "$WORK/cache.db"
-    grep -q "restarted" "$WORK/err" && fail "the second server on the DB restarted jobs"
+    grep -q "listening" "$WORK/err" && fail "the second server on the DB says listening"
 fi
 kill -TERM "$pid"
 wait "$pid"
