@@ -58,6 +58,10 @@ int run(const config::ServerConfig& cfg, std::string token) {
     core_options.scheduler.max_jobs = cfg.max_jobs;
     core_options.scheduler.max_queued = cfg.max_queued;
     core_options.scheduler.producer = std::string("caustics-server ") + CAUSTICS_VERSION;
+    // One line a minute per running job at every verbosity, -q included (--help).
+    core_options.scheduler.heartbeat = [](const std::string& line) {
+        std::fprintf(stderr, "caustics: progress: %s\n", line.c_str());
+    };
     service::CacheCore core(**store, core_options);
     const auto recovered = core.recover();
     if (!recovered)

@@ -186,6 +186,8 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     job->next_progress_write.store((Clock::now() + m_options.progress_write_interval)
                                        .time_since_epoch()
                                        .count());
+    job->next_heartbeat.store(
+        (Clock::now() + m_options.heartbeat_interval).time_since_epoch().count());
     Job* raw = job.get();
     options.on_progress = [this, raw](std::size_t done, std::size_t) {
         on_triangles_done(*raw, done);

@@ -9,6 +9,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -60,6 +61,11 @@ struct SchedulerOptions {
     // A running job's store row gets its progress (triangles done / total) at most this
     // often: one small write transaction each time.
     std::chrono::milliseconds progress_write_interval{5000};
+    // When set: called about once per heartbeat_interval per running job with a line
+    // "job 3 table 1f2e3d4c: 41% (490/1194 triangles), 12.0 min" (caustics-server prints
+    // it even under -q: a long precompute keeps a sign of life). From bounder threads.
+    std::function<void(const std::string&)> heartbeat;
+    std::chrono::milliseconds heartbeat_interval{60'000};
 };
 
 // The outcome of submit().

@@ -34,6 +34,8 @@ struct Scheduler::Job {
     std::atomic<SchedulerClock::rep> next_progress_write{0};
     // The same for the next wake-up of the watchers (WatchJob) on a progress tick.
     std::atomic<SchedulerClock::rep> next_progress_notify{0};
+    // The same for the next heartbeat line (SchedulerOptions::heartbeat).
+    std::atomic<SchedulerClock::rep> next_heartbeat{0};
     std::string error;
     SchedulerClock::time_point started{};
     double final_ms = 0.0;  // elapsed when it ended

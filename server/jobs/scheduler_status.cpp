@@ -7,6 +7,7 @@
 
 #include "common/util/log.h"
 #include "server/jobs/scheduler_job.h"
+#include "server/jobs/slice_scene.h"
 
 namespace caustics::jobs {
 namespace {
@@ -106,6 +107,15 @@ void Scheduler::on_triangles_done(Job& job, std::uint64_t done) {
         m_changed.notify_all();
     if (claim(job.next_progress_write, m_options.progress_write_interval))
         write_progress(job);  // this thread won the write; the others go on bounding
+    if (m_options.heartbeat && job.total > 0 &&
+        claim(job.next_heartbeat, m_options.heartbeat_interval)) {
+        const std::uint64_t now_done = job.done.load(std::memory_order_relaxed);
+        m_options.heartbeat(fmt::format(
+            "job {} table {}: {:.0f}% ({}/{} triangles), {:.1f} min", job.id,
+            short_key(job.key), 100.0 * static_cast<double>(now_done) /
+                                    static_cast<double>(job.total),
+            now_done, job.total, ms_since(job.started) / 60'000.0));
+    }
 }
 
 void Scheduler::write_progress(Job& job) {

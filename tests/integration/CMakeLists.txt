@@ -17,6 +17,7 @@ add_executable(server_integration_test
   server_key_test.cpp
   server_load_test.cpp
   server_progress_test.cpp
+  server_conn_test.cpp
   server_restart_test.cpp)
 target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_warnings
   GTest::gtest_main)
