@@ -29,7 +29,7 @@ writes one CSV line per (cell, tuple) entry.
 Common options:
   --csv OUT.csv    write the table entries (chain,light,receiver,i,j,object,triangle,
                    object2,triangle2,bound)
-  --threads N      worker threads (default: all cores)
+  --threads N      worker threads, 1..4096 (default: all cores)
   --stats          print node counts, timings and entry counts
 
 Options for scripting or debugging:

@@ -38,7 +38,7 @@ Common options:
                        variance-target: per cell, the fewest solves whose variance proxy
                        sum B^2 (1/P - 1) is <= G (both need --gamma)
   --seed S             random seed (default: the scene's render.seed)
-  --threads N          worker threads (default: all cores)
+  --threads N          worker threads, 1..4096 (default: all cores)
   --irradiance-map     no camera: per receiver, res x res pixels, pixel (i, j) = the mean
                        caustic irradiance (W/m^2) over cell (i, j)
   --preview OUT.png    also write a tone-mapped sRGB preview of the RGB image

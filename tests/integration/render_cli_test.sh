@@ -214,6 +214,9 @@ bad flag 2 "unknown option '--frobnicate'" scene.json --out bad.exr --frobnicate
 bad noout 2 '--out OUT.exr is required' scene.json
 bad notexr 2 'must name a .exr file' scene.json --out bad.png
 bad spp0 2 '--spp expects an integer' scene.json --out bad.exr --spp 0
+# --threads: one rule in caustics-render, caustics-bounds and caustics-server.
+bad threads0 2 "--threads expects an integer in \[1, 4096\], got '0'" scene.json \
+    --out bad.exr --threads 0
 bad mode 2 "--mode expects bounded, enumerate or lighttrace, got 'fast'" scene.json \
     --out bad.exr --mode fast
 bad tile_range 2 "--tile expects I/N with 0 <= I < N, got '3/3'" scene.json --out bad.exr \
