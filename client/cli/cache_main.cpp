@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "client/cli/cache_backend.h"
 #include "client/cli/cache_commands.h"
@@ -13,6 +14,7 @@
 #include "client/cli/cache_jobs.h"
 #include "client/cli/cache_server_meshes.h"
 #include "client/cli/cli_args.h"
+#include "client/cli/cli_outputs.h"
 #include "server/config/token_file.h"
 
 namespace {
@@ -33,7 +35,8 @@ Commands:
   evict KEY                    remove one table
   evict --older-than DURATION  remove tables not accessed for DURATION (30d, 12h, 90m,
                                45s, 2w, or sums like 1d12h) and meshes nothing uses
-  export KEY --csv OUT.csv     write the table's entries as caustics-bounds CSV
+  export KEY --csv OUT.csv     write the table's entries as caustics-bounds CSV (OUT.csv
+                               must not be the --db file or the token file: exit 2)
   jobs                         (--db only) precompute job rows: state, attempts, progress;
                                unfinished ones are stale when no live process holds the DB
   jobs --drop KEY              (--db only) remove one job row
@@ -174,6 +177,19 @@ int main(int argc, char** argv) {
         return caustics::cli::run_jobs(*options.db, options.jobs, std::cout, std::cerr);
     // Offline, only a real eviction opens the file writable.
     const bool writable = command.name == "evict" && !command.dry_run;
+    if (command.csv) {  // export: the CSV must not replace the DB or the token file
+        std::vector<caustics::NamedPath> inputs;
+        if (options.db)
+            inputs.push_back({"--db", *options.db});
+        if (options.token_file)
+            inputs.push_back({"--token-file", *options.token_file});
+        if (auto ok = caustics::cli::check_outputs("caustics-cache", inputs,
+                                                   {{"--csv", *command.csv}});
+            !ok) {
+            std::fprintf(stderr, "caustics-cache: error: %s\n", ok.error().message.c_str());
+            return 1;
+        }
+    }
     std::string token;
     if (options.token_file) {
         auto read = caustics::config::read_token_file(*options.token_file);

@@ -74,7 +74,7 @@ Common options:
                          $XDG_CACHE_HOME/caustics/cache.db). One server per file: a DB
                          another server (or a render's embedded cache) holds is refused
                          (lock file PATH.lock)
-  -t, --threads N        bounder threads per job, 1..4096 (default: all cores)
+  -t, --threads N        bounder threads per job, 1 to 4096 (default: all cores)
   --token-file PATH      shared secret; clients send "authorization: Bearer <token>"
                          (warning when others may read the file)
   --allow-remote         permit listening on non-loopback addresses (0.0.0.0, [::], ...)
