@@ -69,7 +69,8 @@ Options for scripting or debugging:
                        (replayed and timed by caustics-solve-bench)
   --record-lookups N   lookups --record-solves records, 1 to 1048576 (2^20: each of
                        their solves is held in memory, 240 bytes; default 20000)
-  -q, --quiet          no scene summary and no progress bar
+  -q, --quiet          no scene summary and no progress bar (an embedded precompute
+                       still prints one line a minute, as without a terminal)
   -h, --help           show this help
   --version            print the version
 

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <memory>
 
+#include <unistd.h>
+
 #include "client/net/cache_client.h"
 #include "client/net/embedded.h"
 #include "client/net/table_fetch.h"
@@ -112,6 +114,12 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableRequ
         if (request.cache_db)
             options.db_path = *request.cache_db;
         options.threads = request.threads;
+        // No progress bar (-q, or stderr not a terminal): a line a minute while a table
+        // is computed, so a long precompute still shows a sign of life.
+        if (!request.progress || !isatty(STDERR_FILENO))
+            options.heartbeat = [](const std::string& line) {
+                std::fprintf(stderr, "caustics-render: computing: %s\n", line.c_str());
+            };
         auto service = net::EmbeddedService::start(options);
         if (!service) {
             what = "the embedded cache";

@@ -63,6 +63,8 @@ Result<std::unique_ptr<EmbeddedService>> EmbeddedService::start(
     core_options.scheduler.threads = options.threads;
     core_options.scheduler.max_jobs = std::max(1, options.max_jobs);
     core_options.scheduler.producer = "caustics-render (embedded)";
+    core_options.scheduler.heartbeat = options.heartbeat;
+    core_options.scheduler.heartbeat_interval = options.heartbeat_interval;
     // No recover(): the DB's unfinished jobs belong to other renders (live, or killed:
     // stale until `caustics-cache jobs --drop --stale`), never run or waited for here.
     state->core = std::make_unique<service::CacheCore>(*state->store, core_options);

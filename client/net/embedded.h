@@ -6,7 +6,9 @@
 // code behind another channel. It can also listen on a loopback port (tests).
 #pragma once
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -24,6 +26,11 @@ struct EmbeddedOptions {
     int threads = 0;                // bounder threads per job; 0 = all cores
     int max_jobs = 1;               // jobs running at once
     std::string listen;             // empty: in-process only; e.g. "127.0.0.1:0"
+    // When set: gets a line about once per heartbeat_interval per running job ("job 1
+    // table 1f2e3d4c: 41% (490/1194 triangles), 1.0 min"), from the job's threads: a
+    // sign of life where no progress bar shows (caustics-render -q, or no terminal).
+    std::function<void(const std::string&)> heartbeat;
+    std::chrono::milliseconds heartbeat_interval{60'000};
 };
 
 class EmbeddedService {

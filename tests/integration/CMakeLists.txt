@@ -56,6 +56,7 @@ set_tests_properties(cache_readonly PROPERTIES LABELS integration TIMEOUT 300)
 add_executable(worker_integration_test
   worker_cache_test.cpp
   worker_drop_proxy.cpp
+  worker_embedded_test.cpp
   worker_test_env.cpp)
 target_link_libraries(worker_integration_test PRIVATE caustics_net_embedded caustics_warnings
   GTest::gtest_main)
