@@ -17,7 +17,12 @@ std::string errno_text() { return std::strerror(errno); }
 }  // namespace
 
 std::filesystem::path db_lock_path(const std::filesystem::path& db) {
-    return std::filesystem::path(db.string() + ".lock");
+    // Beside the real file: a symlink or another spelling of the path finds the same lock.
+    std::error_code ec;
+    std::filesystem::path real = std::filesystem::weakly_canonical(db, ec);
+    if (ec || real.empty())
+        real = db;
+    return std::filesystem::path(real.string() + ".lock");
 }
 
 Result<DbLock> DbLock::acquire(const std::filesystem::path& db, LockMode mode) {

@@ -40,7 +40,8 @@ class DbLock {
     int m_fd = -1;
 };
 
-// Returns "<db>.lock".
+// Returns "<db>.lock" beside the file `db` resolves to (symlinks and "." / ".." resolved,
+// so every spelling of one DB path shares one lock).
 std::filesystem::path db_lock_path(const std::filesystem::path& db);
 
 }  // namespace caustics::store

@@ -3,6 +3,7 @@
 // behind (issue 14.9), on real files in temp dirs.
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -39,6 +40,12 @@ TEST(DbLock, ServerExcludesEveryoneRendersShare) {
     auto render = DbLock::acquire(db, LockMode::shared);
     ASSERT_FALSE(render.has_value());
     EXPECT_NE(render.error().message.find("a caustics-server"), std::string::npos);
+    // Another spelling of the same file finds the same lock.
+    std::ofstream(db).put('x');  // the DB exists (a symlink to a missing file is itself)
+    std::filesystem::create_directory(dir / "sub");
+    std::filesystem::create_symlink(db, dir / "sub" / "link.db");
+    EXPECT_FALSE(DbLock::acquire(dir / "sub" / "link.db", LockMode::shared).has_value());
+    EXPECT_FALSE(DbLock::acquire(dir / "sub" / ".." / "cache.db", LockMode::shared));
 }
 
 TEST(DbLock, AKilledHolderReleasesIt) {
