@@ -40,13 +40,15 @@ Commands:
   jobs                         (--db only) precompute job rows: state, attempts, progress;
                                unfinished ones are stale when no live process holds the DB
   jobs --drop KEY              (--db only) remove one job row
-  jobs --drop --stale          (--db only) remove every unfinished job row; refused (exit 1)
-                               while a server or render holds the DB (DB.lock)
+  jobs --drop --stale          (--db only) remove every unfinished job row; refused
+                               (exit 1) while a server or render holds the DB (DB.lock)
 KEY is 32 hex digits or a unique prefix of at least 4.
 
 Common options:
-  --db PATH        work offline on the server's SQLite file (read-only, except evict)
-  --server H:P     talk to a live caustics-server
+  --db PATH        work offline on the server's SQLite file (read-only, except evict
+                   and jobs --drop; a file you may only read works too)
+  --server H:P     talk to a live caustics-server (HOST:PORT, port 1..65535, IPv6 in
+                   brackets: [::1]:50051)
   --token-file F   with --server: send the shared secret in file F (as the server's
                    --token-file: its first line, at least 16 characters)
   --json           machine-readable output (ls, show, stats, verify, jobs,
