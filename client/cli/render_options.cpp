@@ -69,7 +69,8 @@ Options for scripting or debugging:
                        (replayed and timed by caustics-solve-bench)
   --record-lookups N   lookups --record-solves records, 1 to 1048576 (2^20: each of
                        their solves is held in memory, 240 bytes; default 20000)
-  -q, --quiet          no scene summary and no progress bar
+  -q, --quiet          no scene summary and no progress bar (an embedded precompute
+                       still prints one line a minute, as without a terminal)
   -h, --help           show this help
   --version            print the version
 
@@ -129,7 +130,7 @@ RenderOptions parse_render_options(int argc, char** argv) {
         if (arg == "--out") {
             o.out_path = args.value();
         } else if (arg == "--server") {
-            o.server = RemoteService{args.value(), std::nullopt};
+            o.server = RemoteService{args.host_port(), std::nullopt};
         } else if (arg == "--token-file") {
             token_file = args.value();
         } else if (arg == "--require-server") {

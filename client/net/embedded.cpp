@@ -26,6 +26,8 @@ Result<std::unique_ptr<EmbeddedService>> EmbeddedService::start(
     server.threads = options.threads;
     server.max_jobs = options.max_jobs;
     server.listen = options.listen;
+    server.heartbeat = options.heartbeat;
+    server.heartbeat_interval = options.heartbeat_interval;
     auto state = std::make_unique<State>();
     CAUSTICS_TRY_ASSIGN(state->server, server_api::EmbeddedServer::start(server));
     return std::unique_ptr<EmbeddedService>(new EmbeddedService(std::move(state)));

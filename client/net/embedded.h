@@ -7,7 +7,9 @@
 // code behind another channel. It can also listen on a loopback port (tests).
 #pragma once
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -25,13 +27,20 @@ struct EmbeddedOptions {
     int threads = 0;                // bounder threads per job; 0 = all cores
     int max_jobs = 1;               // jobs running at once
     std::string listen;             // empty: in-process only; e.g. "127.0.0.1:0"
+    // When set: gets a line about once per heartbeat_interval per running job ("job 1
+    // table 1f2e3d4c: 41% (490/1194 triangles), 1.0 min"), from the job's threads: a
+    // sign of life where no progress bar shows (caustics-render -q, or no terminal).
+    std::function<void(const std::string&)> heartbeat;
+    std::chrono::milliseconds heartbeat_interval{60'000};
 };
 
 class EmbeddedService {
   public:
-    // Opens (creating the file and its folder when needed) the SQLite store, restarts
-    // jobs an earlier run left unfinished, and starts the service. Fails io_error when
-    // the folder or file cannot be created or opened (or the address not bound),
+    // Opens (creating the file and its folder when needed) the SQLite store under a
+    // shared DB lock (store::DbLock) and starts the service. Runs only the jobs its own
+    // clients submit: unfinished job rows of other processes are never run or waited for.
+    // Fails io_error when the folder or file cannot be created or opened, when a
+    // caustics-server holds the DB (exclusive lock) or the address cannot be bound;
     // invalid_argument when the file's schema is newer than this program's.
     static Result<std::unique_ptr<EmbeddedService>> start(const EmbeddedOptions& options);
     // Stops the service (in-flight calls get 2 s), waits for running jobs, closes the DB.

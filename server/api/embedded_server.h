@@ -6,7 +6,9 @@
 // gRPC, SQLite or service internals.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -24,14 +26,22 @@ struct EmbeddedServerOptions {
     int max_jobs = 1;               // jobs running at once
     std::string producer = "caustics-render (embedded)";  // stored with each table
     std::string listen;             // empty: in-process only; e.g. "127.0.0.1:0"
+    // When set: gets a line about once per heartbeat_interval per running job (the
+    // scheduler's heartbeat), e.g. for a render with no progress bar.
+    std::function<void(const std::string&)> heartbeat;
+    std::chrono::milliseconds heartbeat_interval{60'000};
 };
 
 class EmbeddedServer {
   public:
-    // Opens (creating the file and its folder when needed) the SQLite store, restarts
-    // jobs an earlier run left unfinished, and starts the service. Fails io_error when
-    // the folder or file cannot be created or opened (or the address not bound),
-    // invalid_argument when the file's schema is newer than this program's.
+    // Takes the DB's lock shared (other embedded renders may use the file; a
+    // caustics-server holding it refuses), opens (creating the file and its folder when
+    // needed) the SQLite store and starts the service. Jobs an earlier run left
+    // unfinished are not run here (they belong to other renders, live or killed:
+    // `caustics-cache jobs --drop --stale`). Fails io_error when the folder or file
+    // cannot be created or opened (or the address not bound), the lock's error (with a
+    // hint) while a server holds the file, invalid_argument when the file's schema is
+    // newer than this program's.
     static Result<std::unique_ptr<EmbeddedServer>> start(const EmbeddedServerOptions& options);
     // Stops the service (in-flight calls get 2 s), waits for running jobs, closes the DB.
     ~EmbeddedServer();

@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
 // The server's public API for reading (and evicting from) a cache DB file offline, with
-// no server running (`caustics-cache --db`). It hands out the store interface
-// (server/store/store.h: plain records, no SQLite); clients include only server/api/
-// headers (.ci/check_includes.py).
+// no server running (`caustics-cache --db`, `caustics-cache jobs`). It hands out the store
+// interface (server/store/store.h: plain records, no SQLite) and the DB's process lock
+// (server/store/db_lock.h: store::DbLock, to judge and drop stale jobs); clients include
+// only server/api/ headers (.ci/check_includes.py).
 #pragma once
 
 #include <filesystem>
 #include <memory>
 
 #include "common/util/result.h"
+#include "server/store/db_lock.h"
 #include "server/store/store.h"
 
 namespace caustics::server_api {

@@ -91,8 +91,9 @@ Result<Submission> Scheduler::submit(const bounds::TablePlan& plan,
     const std::string spec = plan_to_json(plan);
     row.spec.assign(spec.begin(), spec.end());
     row.mesh_hashes = bounds::mesh_hashes_of(plan);
-    CAUSTICS_TRY(m_store.enqueue_job(row));
+    CAUSTICS_TRY_ASSIGN(const store::EnqueueResult enqueued, m_store.enqueue_job(row));
     auto job = std::make_shared<Job>();
+    job->owns_row = enqueued.created;
     job->id = m_next_id++;
     job->key = key;
     job->plan = plan;
@@ -157,9 +158,14 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
         std::lock_guard<std::mutex> lock(m_write_mutex);
         if (m_abandoned)
             return;
-        if (auto started = m_store.start_job(job->key); !started)
-            log::warn(fmt::format("job {} table {}: {}", job->id, key,
-                                  started.error().message));
+        // A row this scheduler did not create (another process's job for the same key,
+        // live or dead) is left alone: this job computes the table itself, and storing it
+        // completes that row too (put_table).
+        if (job->owns_row) {
+            if (auto started = m_store.start_job(job->key); !started)
+                log::warn(fmt::format("job {} table {}: {}", job->id, key,
+                                      started.error().message));
+        }
     }
     std::shared_ptr<const std::vector<geometry::Mesh>> meshes = job->meshes;
     if (!meshes) {
@@ -183,6 +189,8 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     job->next_progress_write.store((Clock::now() + m_options.progress_write_interval)
                                        .time_since_epoch()
                                        .count());
+    job->next_heartbeat.store(
+        (Clock::now() + m_options.heartbeat_interval).time_since_epoch().count());
     Job* raw = job.get();
     options.on_progress = [this, raw](std::size_t done, std::size_t) {
         on_triangles_done(*raw, done);
@@ -229,8 +237,11 @@ void Scheduler::finish(const std::shared_ptr<Job>& job, JobPhase phase, std::str
         std::lock_guard<std::mutex> lock(m_write_mutex);
         if (m_abandoned)
             return;
-        if (auto r = m_store.fail_job(job->key, error); !r)
+        if (!job->owns_row) {
+            // Another process's row for this key: not ours to mark failed.
+        } else if (auto r = m_store.fail_job(job->key, error); !r) {
             log::error(fmt::format("job {}: {}", job->id, r.error().message));
+        }
     }
     std::lock_guard<std::mutex> lock(m_mutex);
     job->final_ms = ms_since(job->started);

@@ -26,6 +26,7 @@ struct Scheduler::Job {
     bounds::TablePlan plan;  // plan.key == key
     // The plan's meshes (load_plan_meshes); null for recovered jobs until they run.
     std::shared_ptr<const std::vector<geometry::Mesh>> meshes;
+    bool owns_row = true;  // false: the store's job row was another process's (submit)
     JobPhase phase = JobPhase::queued;
     std::atomic<std::uint64_t> done{0};
     std::uint64_t total = 0;
@@ -34,6 +35,8 @@ struct Scheduler::Job {
     std::atomic<SchedulerClock::rep> next_progress_write{0};
     // The same for the next wake-up of the watchers (WatchJob) on a progress tick.
     std::atomic<SchedulerClock::rep> next_progress_notify{0};
+    // The same for the next heartbeat line (SchedulerOptions::heartbeat).
+    std::atomic<SchedulerClock::rep> next_heartbeat{0};
     std::string error;
     SchedulerClock::time_point started{};
     double final_ms = 0.0;  // elapsed when it ended
