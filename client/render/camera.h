@@ -25,7 +25,7 @@ class Camera {
 public:
     // Fails (invalid_argument) on eye == target, up parallel to the view direction,
     // non-finite values, fov_deg outside (0, 180) or a non-positive width/height.
-    static Result<Camera> create(const scene::Camera &camera);
+    static Result<Camera> create(const scene::Camera& camera);
 
     // Returns the ray from the eye through pixel (x, y) at sub-pixel offset (sx, sy) in
     // [0, 1)^2 ((0.5, 0.5) is the pixel centre).
@@ -34,32 +34,32 @@ public:
     // Returns the continuous pixel coordinates of the image point of `p` (the inverse of
     // generate_ray: pixel = floor of each component), or nullopt when p is not strictly
     // in front of the eye or projects outside [0, width) x [0, height).
-    std::optional<Vec2> project(const Vec3 &p) const;
+    std::optional<Vec2> project(const Vec3& p) const;
 
     // Area of one pixel on the image plane at distance 1 (for importance weights of light
     // tracing splats: W_e = 1 / (pixel_area * cos^3) per unit solid angle).
     double pixel_area() const;
 
-    const Vec3 &eye() const { return eye_; }
-    const Vec3 &forward() const { return forward_; }  // unit, towards the target
-    const Vec3 &right() const { return right_; }      // unit, image +x
-    const Vec3 &up() const { return up_; }            // unit, image -y
-    int width() const { return width_; }
-    int height() const { return height_; }
-    double tan_half_x() const { return tan_half_x_; }
-    double tan_half_y() const { return tan_half_y_; }
+    const Vec3& eye() const { return m_eye; }
+    const Vec3& forward() const { return m_forward; }  // unit, towards the target
+    const Vec3& right() const { return m_right; }      // unit, image +x
+    const Vec3& up() const { return m_up; }            // unit, image -y
+    int width() const { return m_width; }
+    int height() const { return m_height; }
+    double tan_half_x() const { return m_tan_half_x; }
+    double tan_half_y() const { return m_tan_half_y; }
 
 private:
     Camera() = default;
 
-    Vec3 eye_{0.0};
-    Vec3 forward_{0.0, 0.0, -1.0};
-    Vec3 right_{1.0, 0.0, 0.0};
-    Vec3 up_{0.0, 1.0, 0.0};
-    int width_ = 1;
-    int height_ = 1;
-    double tan_half_x_ = 1.0;  // half extent of the image plane at distance 1
-    double tan_half_y_ = 1.0;
+    Vec3 m_eye{0.0};
+    Vec3 m_forward{0.0, 0.0, -1.0};
+    Vec3 m_right{1.0, 0.0, 0.0};
+    Vec3 m_up{0.0, 1.0, 0.0};
+    int m_width = 1;
+    int m_height = 1;
+    double m_tan_half_x = 1.0;  // half extent of the image plane at distance 1
+    double m_tan_half_y = 1.0;
 };
 
 }  // namespace caustics::render

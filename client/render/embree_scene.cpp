@@ -17,7 +17,7 @@ namespace caustics::render {
 
 namespace {
 
-const char *error_name(RTCError code) {
+const char* error_name(RTCError code) {
     switch (code) {
     case RTC_ERROR_NONE: return "RTC_ERROR_NONE";
     case RTC_ERROR_UNKNOWN: return "RTC_ERROR_UNKNOWN";
@@ -52,15 +52,15 @@ float float_up(double t) {
     return f;
 }
 
-bool finite(const Vec3 &v) {
+bool finite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
-double max_abs(const Vec3 &v) {
+double max_abs(const Vec3& v) {
     return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
 }
 
-void init_ray(RTCRay &ray, const Vec3 &origin, const Vec3 &dir, float tnear, float tfar) {
+void init_ray(RTCRay& ray, const Vec3& origin, const Vec3& dir, float tnear, float tfar) {
     ray.org_x = static_cast<float>(origin.x);
     ray.org_y = static_cast<float>(origin.y);
     ray.org_z = static_cast<float>(origin.z);
@@ -97,8 +97,8 @@ struct EmbreeScene::Device {
             rtcReleaseDevice(device);
     }
 
-    static void on_error(void *user, RTCError code, const char *message) {
-        auto *sink = static_cast<ErrorSink *>(user);
+    static void on_error(void* user, RTCError code, const char* message) {
+        auto* sink = static_cast<ErrorSink*>(user);
         const std::lock_guard<std::mutex> lock(sink->mutex);
         if (!sink->any) {
             sink->any = true;
@@ -121,12 +121,12 @@ struct EmbreeScene::Device {
     }
 };
 
-Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
+Result<EmbreeScene> EmbreeScene::build(const scene::Scene& scene,
                                        std::string_view device_config) {
     const std::string where = "embree scene (" + scene.display_name + "): ";
     EmbreeScene out;
-    out.device_ = std::make_unique<Device>();
-    Device &dev = *out.device_;
+    out.m_device = std::make_unique<Device>();
+    Device& dev = *out.m_device;
 
     const std::string config(device_config);
     dev.device = rtcNewDevice(config.empty() ? nullptr : config.c_str());
@@ -147,16 +147,16 @@ Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
     rtcSetSceneFlags(dev.scene, RTC_SCENE_FLAG_ROBUST);
     rtcSetSceneBuildQuality(dev.scene, RTC_BUILD_QUALITY_HIGH);
 
-    out.meshes_ = scene.meshes;
-    out.objects_.resize(scene.objects.size());
+    out.m_meshes = scene.meshes;
+    out.m_objects.resize(scene.objects.size());
     for (std::size_t id = 0; id < scene.objects.size(); ++id) {
         const std::size_t mesh_index = scene.objects[id].mesh_index;
-        if (mesh_index >= out.meshes_.size()) {
+        if (mesh_index >= out.m_meshes.size()) {
             return fail(ErrorCode::internal, where + "objects[" + std::to_string(id) +
                                                  "]: mesh index out of range");
         }
-        out.objects_[id].mesh = mesh_index;
-        const geometry::Mesh &mesh = out.meshes_[mesh_index];
+        out.m_objects[id].mesh = mesh_index;
+        const geometry::Mesh& mesh = out.m_meshes[mesh_index];
         if (mesh.triangles.empty() || mesh.positions.empty())
             continue;
         if (mesh.triangles.size() > std::numeric_limits<unsigned>::max() ||
@@ -165,7 +165,7 @@ Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
                         where + "objects[" + std::to_string(id) + "]: mesh too large");
         }
         for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-            const Vec3 &p = mesh.positions[i];
+            const Vec3& p = mesh.positions[i];
             if (!finite(p) || max_abs(p) >= k_float_max) {
                 return fail(ErrorCode::invalid_argument,
                             where + "objects[" + std::to_string(id) + "] (" + mesh.name +
@@ -181,10 +181,10 @@ Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
                         where + "rtcNewGeometry failed: " +
                             err.value_or("unknown error"));
         }
-        auto *vertices = static_cast<float *>(
+        auto* vertices = static_cast<float*>(
             rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                     3 * sizeof(float), mesh.positions.size()));
-        auto *indices = static_cast<unsigned *>(
+        auto* indices = static_cast<unsigned*>(
             rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                     3 * sizeof(unsigned), mesh.triangles.size()));
         if (vertices == nullptr || indices == nullptr) {
@@ -200,7 +200,7 @@ Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
             vertices[3 * i + 2] = static_cast<float>(mesh.positions[i].z);
         }
         for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-            const auto &tri = mesh.triangles[t];
+            const auto& tri = mesh.triangles[t];
             if (tri[0] >= mesh.positions.size() || tri[1] >= mesh.positions.size() ||
                 tri[2] >= mesh.positions.size()) {
                 rtcReleaseGeometry(geom);
@@ -218,7 +218,7 @@ Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
         rtcCommitGeometry(geom);
         rtcAttachGeometryByID(dev.scene, geom, static_cast<unsigned>(id));
         rtcReleaseGeometry(geom);  // the scene holds its reference
-        out.objects_[id].attached = true;
+        out.m_objects[id].attached = true;
         if (auto err = dev.take_error()) {
             return fail(ErrorCode::internal, where + "objects[" + std::to_string(id) +
                                                  "]: " + *err);
@@ -230,22 +230,22 @@ Result<EmbreeScene> EmbreeScene::build(const scene::Scene &scene,
     return out;
 }
 
-EmbreeScene::EmbreeScene(EmbreeScene &&other) noexcept = default;
-EmbreeScene &EmbreeScene::operator=(EmbreeScene &&other) noexcept = default;
+EmbreeScene::EmbreeScene(EmbreeScene&& other) noexcept = default;
+EmbreeScene& EmbreeScene::operator=(EmbreeScene&& other) noexcept = default;
 EmbreeScene::~EmbreeScene() = default;
 
-double EmbreeScene::min_offset(const Vec3 &p) {
+double EmbreeScene::min_offset(const Vec3& p) {
     constexpr double ulp = static_cast<double>(std::numeric_limits<float>::epsilon());
     return 64.0 * ulp * std::max(1.0, max_abs(p));
 }
 
-double EmbreeScene::offset_for(const Vec3 &from, const Vec3 &to, double epsilon) {
+double EmbreeScene::offset_for(const Vec3& from, const Vec3& to, double epsilon) {
     const double m = std::max(max_abs(from), max_abs(to));
     const double floor = std::max(min_offset(from), min_offset(to));
     return std::max(std::abs(epsilon) * std::max(1.0, m), floor);
 }
 
-std::optional<Hit> EmbreeScene::intersect(const Vec3 &origin, const Vec3 &dir,
+std::optional<Hit> EmbreeScene::intersect(const Vec3& origin, const Vec3& dir,
                                           double t_min, double t_max) const {
     if (!finite(origin) || !finite(dir) || std::isnan(t_min) || std::isnan(t_max))
         return std::nullopt;
@@ -267,14 +267,14 @@ std::optional<Hit> EmbreeScene::intersect(const Vec3 &origin, const Vec3 &dir,
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-        rtcIntersect1(device_->scene, &ctx, &rh);
+        rtcIntersect1(m_device->scene, &ctx, &rh);
         if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID)
             return std::nullopt;
 
         Hit hit;
         hit.object = rh.hit.geomID;
         hit.triangle = rh.hit.primID;
-        const geometry::Mesh &mesh = meshes_[objects_[hit.object].mesh];
+        const geometry::Mesh& mesh = m_meshes[m_objects[hit.object].mesh];
         const Vec3 p0 = mesh.position(hit.triangle, 0);
         const Vec3 e1 = mesh.position(hit.triangle, 1) - p0;
         const Vec3 e2 = mesh.position(hit.triangle, 2) - p0;
@@ -332,7 +332,7 @@ std::optional<Hit> EmbreeScene::intersect(const Vec3 &origin, const Vec3 &dir,
     return std::nullopt;
 }
 
-bool EmbreeScene::occluded(const Vec3 &from, const Vec3 &to, double epsilon) const {
+bool EmbreeScene::occluded(const Vec3& from, const Vec3& to, double epsilon) const {
     if (!finite(from) || !finite(to))
         return false;
     const Vec3 d = to - from;
@@ -356,7 +356,7 @@ bool EmbreeScene::occluded(const Vec3 &from, const Vec3 &to, double epsilon) con
     if (!(tfar > tnear))
         return false;
     init_ray(ray, from, d, tnear, tfar);
-    rtcOccluded1(device_->scene, &ctx, &ray);
+    rtcOccluded1(m_device->scene, &ctx, &ray);
     // Embree sets tfar to -inf when the ray is occluded.
     return ray.tfar < 0.0f;
 }

@@ -50,47 +50,47 @@ public:
     // Embree reports an error through its error callback or a device/scene call fails,
     // and (invalid_argument) on non-finite or float-overflowing vertices. `device_config`
     // is passed to rtcNewDevice (e.g. "threads=2"); empty = Embree's defaults.
-    static Result<EmbreeScene> build(const scene::Scene &scene,
+    static Result<EmbreeScene> build(const scene::Scene& scene,
                                      std::string_view device_config = {});
 
-    EmbreeScene(EmbreeScene &&other) noexcept;
-    EmbreeScene &operator=(EmbreeScene &&other) noexcept;
+    EmbreeScene(EmbreeScene&& other) noexcept;
+    EmbreeScene& operator=(EmbreeScene&& other) noexcept;
     EmbreeScene(const EmbreeScene &) = delete;
-    EmbreeScene &operator=(const EmbreeScene &) = delete;
+    EmbreeScene& operator=(const EmbreeScene &) = delete;
     ~EmbreeScene();
 
     // Returns the nearest hit with t in [t_min, t_max] (t in units of |dir|; dir need not
     // be unit), or nullopt (also for a zero or non-finite dir/origin).
-    std::optional<Hit> intersect(const Vec3 &origin, const Vec3 &dir, double t_min,
+    std::optional<Hit> intersect(const Vec3& origin, const Vec3& dir, double t_min,
                                  double t_max) const;
 
     // Returns true when some triangle blocks the segment from `from` to `to`, excluding
     // a distance of offset_for(from, to, epsilon) at both ends (so the surfaces the two
     // points lie on do not count). Points closer than twice the offset: false.
-    bool occluded(const Vec3 &from, const Vec3 &to, double epsilon) const;
+    bool occluded(const Vec3& from, const Vec3& to, double epsilon) const;
 
     // The distance excluded at each end by occluded(): epsilon * max(1, m), but at least
     // min_offset of either point, where m is the largest absolute coordinate of the two.
-    static double offset_for(const Vec3 &from, const Vec3 &to, double epsilon);
+    static double offset_for(const Vec3& from, const Vec3& to, double epsilon);
 
     // The smallest safe self-intersection offset at `p`: 64 float ulps of its largest
     // coordinate (and of 1, for points near the origin).
-    static double min_offset(const Vec3 &p);
+    static double min_offset(const Vec3& p);
 
-    std::size_t object_count() const { return objects_.size(); }
+    std::size_t object_count() const { return m_objects.size(); }
 
 private:
     struct Device;  // owns the RTCDevice, RTCScene and the error sink
     struct ObjectData {
-        std::size_t mesh = 0;  // into meshes_
+        std::size_t mesh = 0;  // into m_meshes
         bool attached = false;  // has an Embree geometry (some triangles)
     };
 
     EmbreeScene() = default;
 
-    std::unique_ptr<Device> device_;
-    std::vector<geometry::Mesh> meshes_;  // copies of the scene's world-space meshes
-    std::vector<ObjectData> objects_;
+    std::unique_ptr<Device> m_device;
+    std::vector<geometry::Mesh> m_meshes;  // copies of the scene's world-space meshes
+    std::vector<ObjectData> m_objects;
 };
 
 }  // namespace caustics::render

@@ -61,7 +61,7 @@ struct JacobianPieces {
           d3(q * (p_s * w_t - p_t * w_s) + w * (p_t * q_s - p_s * q_t) +
              p * (q_t * w_s - q_s * w_t)),
           num_vars(bp.num_vars) {}
-    const Polynomial &p, &w, &q;
+    const Polynomial& p, &w, &q;
     Polynomial p_s, p_t, w_s, w_t, q_s, q_t, d3;
     int num_vars;
 };

@@ -10,7 +10,7 @@
 
 namespace caustics::geometry {
 
-void update_degenerate_flags(Mesh &mesh) {
+void update_degenerate_flags(Mesh& mesh) {
     mesh.degenerate.assign(mesh.triangles.size(), 0);
     std::size_t count = 0;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -27,20 +27,20 @@ namespace {
 // A normal shorter than this (relative to 1) counts as zero length.
 constexpr Real k_min_normal_length = 1e-12;
 
-bool usable_normal(const Vec3 &n) {
+bool usable_normal(const Vec3& n) {
     const Real len = glm::length(n);
     return std::isfinite(len) && len > k_min_normal_length;
 }
 
 }  // namespace
 
-void finalize_normals(Mesh &mesh,
-                      const std::vector<std::array<bool, 3>> &missing_normal) {
+void finalize_normals(Mesh& mesh,
+                      const std::vector<std::array<bool, 3>>& missing_normal) {
     mesh.corner_normals.resize(mesh.triangles.size(), {Vec3(0.0), Vec3(0.0), Vec3(0.0)});
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         const Vec3 geometric = mesh.triangle(t).unit_normal();
         for (int k = 0; k < 3; ++k) {
-            Vec3 &n = mesh.corner_normals[t][static_cast<std::size_t>(k)];
+            Vec3& n = mesh.corner_normals[t][static_cast<std::size_t>(k)];
             const bool missing =
                 !missing_normal.empty() && missing_normal[t][static_cast<std::size_t>(k)];
             if (missing) {
@@ -55,13 +55,13 @@ void finalize_normals(Mesh &mesh,
     }
 }
 
-void apply_transform(Mesh &mesh, const Transform &transform) {
+void apply_transform(Mesh& mesh, const Transform& transform) {
     if (transform.is_identity())
         return;
-    for (Vec3 &p : mesh.positions)
+    for (Vec3& p : mesh.positions)
         p = transform.apply_point(p);
-    for (auto &corners : mesh.corner_normals)
-        for (Vec3 &n : corners) {
+    for (auto& corners : mesh.corner_normals)
+        for (Vec3& n : corners) {
             const Vec3 m = transform.apply_normal(n);
             n = usable_normal(m) ? glm::normalize(m) : Vec3(0.0);
         }
@@ -70,13 +70,13 @@ void apply_transform(Mesh &mesh, const Transform &transform) {
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         if (mesh.degenerate[t])
             continue;
-        for (Vec3 &n : mesh.corner_normals[t])
+        for (Vec3& n : mesh.corner_normals[t])
             if (!usable_normal(n))
                 n = mesh.triangle(t).unit_normal();
     }
 }
 
-Aabb bounds(const Mesh &mesh) {
+Aabb bounds(const Mesh& mesh) {
     Aabb box;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
         if (!mesh.degenerate.empty() && mesh.degenerate[t])

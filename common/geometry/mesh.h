@@ -58,19 +58,19 @@ struct Mesh {
 };
 
 // Recomputes the degenerate flags and stats.degenerate_triangles from the positions.
-void update_degenerate_flags(Mesh &mesh);
+void update_degenerate_flags(Mesh& mesh);
 
 // Normalizes the corner normals. A corner whose normal is missing (flagged in
 // `missing_normal`, same shape as corner_normals, may be empty = none missing), zero or
 // non-finite gets the triangle's geometric unit normal (zero for a degenerate triangle);
 // zero/non-finite ones are counted in stats.zero_length_normals.
-void finalize_normals(Mesh &mesh, const std::vector<std::array<bool, 3>> &missing_normal);
+void finalize_normals(Mesh& mesh, const std::vector<std::array<bool, 3>>& missing_normal);
 
 // Applies `transform` in place: positions as points, normals by the inverse transpose
 // (then normalized), and recomputes the degenerate flags.
-void apply_transform(Mesh &mesh, const Transform &transform);
+void apply_transform(Mesh& mesh, const Transform& transform);
 
 // Returns the bounding box of all positions referenced by non-degenerate triangles.
-Aabb bounds(const Mesh &mesh);
+Aabb bounds(const Mesh& mesh);
 
 }  // namespace caustics::geometry

@@ -30,7 +30,7 @@ inline int cell_coordinate(Real t, int res) {
 }
 
 // Returns the cell containing (u, v), clamped to the grid. Requires res >= 1.
-inline CellIndex cell_of(const Vec2 &uv, int res) {
+inline CellIndex cell_of(const Vec2& uv, int res) {
     return CellIndex{cell_coordinate(uv.x, res), cell_coordinate(uv.y, res)};
 }
 
@@ -56,12 +56,12 @@ struct Receiver {
     }
 
     Vec3 point(Real u, Real v) const { return origin + u * edge_u + v * edge_v; }
-    Vec3 point(const Vec2 &uv) const { return point(uv.x, uv.y); }
+    Vec3 point(const Vec2& uv) const { return point(uv.x, uv.y); }
 
     // Returns the (u, v) whose point() is closest to p (least squares, exact for points
     // in the plane): solves the 2x2 normal equations by Cramer's rule. (0, 0) if
     // degenerate.
-    Vec2 uv_of(const Vec3 &p) const {
+    Vec2 uv_of(const Vec3& p) const {
         const Vec3 d = p - origin;
         const Real uu = glm::dot(edge_u, edge_u), uv = glm::dot(edge_u, edge_v);
         const Real vv = glm::dot(edge_v, edge_v);
@@ -73,15 +73,15 @@ struct Receiver {
     }
 
     // Returns the cell of the point p (projected onto the plane), clamped to the grid.
-    CellIndex cell_of_point(const Vec3 &p, int res) const {
+    CellIndex cell_of_point(const Vec3& p, int res) const {
         return cell_of(uv_of(p), res);
     }
 
     // Returns the (u, v) range of cell (i, j): [lo, hi) per coordinate.
-    static Vec2 cell_lower(const CellIndex &c, int res) {
+    static Vec2 cell_lower(const CellIndex& c, int res) {
         return Vec2(static_cast<Real>(c.i) / res, static_cast<Real>(c.j) / res);
     }
-    static Vec2 cell_upper(const CellIndex &c, int res) {
+    static Vec2 cell_upper(const CellIndex& c, int res) {
         return Vec2(static_cast<Real>(c.i + 1) / res, static_cast<Real>(c.j + 1) / res);
     }
 };

@@ -34,14 +34,14 @@ public:
         m[3][3] = 1.0;
         return Transform(m);
     }
-    static Transform from_matrix(const glm::dmat4 &m) { return Transform(m); }
+    static Transform from_matrix(const glm::dmat4& m) { return Transform(m); }
 
-    static Transform translate(const Vec3 &t) {
+    static Transform translate(const Vec3& t) {
         glm::dmat4 m(1.0);
         m[3] = glm::dvec4(t, 1.0);
         return Transform(m);
     }
-    static Transform scale(const Vec3 &s) {
+    static Transform scale(const Vec3& s) {
         glm::dmat4 m(1.0);
         m[0][0] = s.x;
         m[1][1] = s.y;
@@ -50,7 +50,7 @@ public:
     }
     // Returns the right-handed rotation by angle_deg degrees about axis (need not be
     // unit length; a zero axis gives the identity).
-    static Transform rotate_deg(const Vec3 &axis, Real angle_deg) {
+    static Transform rotate_deg(const Vec3& axis, Real angle_deg) {
         const Real len = glm::length(axis);
         if (!(len > 0.0))
             return Transform();
@@ -67,17 +67,17 @@ public:
     }
 
     // Returns the composition: (a * b)(x) = a(b(x)).
-    friend Transform operator*(const Transform &a, const Transform &b) {
+    friend Transform operator*(const Transform& a, const Transform& b) {
         return Transform(a.m_matrix * b.m_matrix);
     }
 
-    Vec3 apply_point(const Vec3 &p) const { return Vec3(m_matrix * glm::dvec4(p, 1.0)); }
-    Vec3 apply_vector(const Vec3 &v) const { return Vec3(m_matrix * glm::dvec4(v, 0.0)); }
+    Vec3 apply_point(const Vec3& p) const { return Vec3(m_matrix * glm::dvec4(p, 1.0)); }
+    Vec3 apply_vector(const Vec3& v) const { return Vec3(m_matrix * glm::dvec4(v, 0.0)); }
     // Returns (A^-1)^T n, not normalized (callers normalize).
-    Vec3 apply_normal(const Vec3 &n) const { return m_normal_matrix * n; }
+    Vec3 apply_normal(const Vec3& n) const { return m_normal_matrix * n; }
 
-    const glm::dmat4 &matrix() const { return m_matrix; }
-    const glm::dmat3 &normal_matrix() const { return m_normal_matrix; }
+    const glm::dmat4& matrix() const { return m_matrix; }
+    const glm::dmat3& normal_matrix() const { return m_normal_matrix; }
     Real determinant() const { return glm::determinant(glm::dmat3(m_matrix)); }
     bool is_identity() const { return m_matrix == glm::dmat4(1.0); }
 
@@ -100,7 +100,7 @@ public:
     }
 
 private:
-    explicit Transform(const glm::dmat4 &m) : m_matrix(m) {
+    explicit Transform(const glm::dmat4& m) : m_matrix(m) {
         const glm::dmat3 a(m);
         const Real det = glm::determinant(a);
         m_normal_matrix = det != 0.0 ? glm::transpose(glm::inverse(a)) : glm::dmat3(0.0);

@@ -21,7 +21,7 @@ struct Triangle {
     Vec3 e2{0.0};  // p2 - p0
 
     // Returns the triangle (a, b, c) in edge form.
-    static Triangle from_points(const Vec3 &a, const Vec3 &b, const Vec3 &c) {
+    static Triangle from_points(const Vec3& a, const Vec3& b, const Vec3& c) {
         return Triangle{a, b - a, c - a};
     }
 

@@ -42,7 +42,7 @@ bool EffectAnalysis::contains(Chain chain) const {
 namespace {
 
 // Welds positions by their exact bits (-0.0 as +0.0): returns a vertex id per corner.
-std::vector<std::array<std::uint32_t, 3>> welded_corners(const geometry::Mesh &mesh) {
+std::vector<std::array<std::uint32_t, 3>> welded_corners(const geometry::Mesh& mesh) {
     std::map<std::array<std::uint64_t, 3>, std::uint32_t> ids;
     std::vector<std::array<std::uint32_t, 3>> out(mesh.triangle_count());
     for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
@@ -58,7 +58,7 @@ std::vector<std::array<std::uint32_t, 3>> welded_corners(const geometry::Mesh &m
     return out;
 }
 
-std::uint32_t find_root(std::vector<std::uint32_t> &parent, std::uint32_t x) {
+std::uint32_t find_root(std::vector<std::uint32_t>& parent, std::uint32_t x) {
     while (parent[x] != x) {
         parent[x] = parent[parent[x]];
         x = parent[x];
@@ -68,12 +68,12 @@ std::uint32_t find_root(std::vector<std::uint32_t> &parent, std::uint32_t x) {
 
 }  // namespace
 
-bool is_closed(const geometry::Mesh &mesh) {
+bool is_closed(const geometry::Mesh& mesh) {
     if (mesh.triangle_count() == 0)
         return false;
     const auto corners = welded_corners(mesh);
     std::unordered_map<std::uint64_t, int> edge_count;
-    for (const auto &v : corners) {
+    for (const auto& v : corners) {
         for (std::size_t k = 0; k < 3; ++k) {
             const std::uint32_t a = v[k], b = v[(k + 1) % 3];
             if (a == b)
@@ -86,19 +86,19 @@ bool is_closed(const geometry::Mesh &mesh) {
     if (edge_count.empty())
         return false;
     return std::all_of(edge_count.begin(), edge_count.end(),
-                       [](const auto &e) { return e.second == 2; });
+                       [](const auto& e) { return e.second == 2; });
 }
 
-std::vector<geometry::Mesh> connected_components(const geometry::Mesh &mesh) {
+std::vector<geometry::Mesh> connected_components(const geometry::Mesh& mesh) {
     const auto corners = welded_corners(mesh);
     std::uint32_t vertex_count = 0;
-    for (const auto &v : corners)
+    for (const auto& v : corners)
         for (std::uint32_t id : v)
             vertex_count = std::max(vertex_count, id + 1);
     std::vector<std::uint32_t> parent(vertex_count);
     for (std::uint32_t k = 0; k < vertex_count; ++k)
         parent[k] = k;
-    for (const auto &v : corners) {
+    for (const auto& v : corners) {
         parent[find_root(parent, v[1])] = find_root(parent, v[0]);
         parent[find_root(parent, v[2])] = find_root(parent, v[0]);
     }
@@ -112,7 +112,7 @@ std::vector<geometry::Mesh> connected_components(const geometry::Mesh &mesh) {
             out.back().name = mesh.name;
             out.back().positions = mesh.positions;
         }
-        geometry::Mesh &c = out[it->second];
+        geometry::Mesh& c = out[it->second];
         c.triangles.push_back(mesh.triangles[t]);
         c.corner_normals.push_back(mesh.corner_normals[t]);
         c.degenerate.push_back(mesh.degenerate[t]);
@@ -126,8 +126,8 @@ namespace {
 // True when some non-degenerate triangle of `mesh` has a corner of `box` strictly on its
 // front side (either side when any_side). The front is the side of the geometric normal
 // oriented along the sum of the corner normals; with no usable corner normals, either.
-bool front_side_contains(const geometry::Mesh &mesh, bool any_side,
-                         const geometry::Aabb &box) {
+bool front_side_contains(const geometry::Mesh& mesh, bool any_side,
+                         const geometry::Aabb& box) {
     if (box.empty)
         return false;
     Vec3 corners[8];
@@ -151,7 +151,7 @@ bool front_side_contains(const geometry::Mesh &mesh, bool any_side,
         const Real scale = glm::length(tri.p0) + glm::length(box.upper - box.lower) +
                            glm::length(box.lower) + std::sqrt(tri.longest_edge_squared());
         const Real eps = 1e-12 * scale;
-        for (const Vec3 &c : corners) {
+        for (const Vec3& c : corners) {
             const Real s = glm::dot(n, c - tri.p0);
             if (s > eps || (either && s < -eps))
                 return true;
@@ -162,7 +162,7 @@ bool front_side_contains(const geometry::Mesh &mesh, bool any_side,
 
 }  // namespace
 
-bool can_see_each_other(const geometry::Mesh &a, bool a_any_side, const geometry::Mesh &b,
+bool can_see_each_other(const geometry::Mesh& a, bool a_any_side, const geometry::Mesh& b,
                         bool b_any_side) {
     return front_side_contains(a, a_any_side, geometry::bounds(b)) &&
            front_side_contains(b, b_any_side, geometry::bounds(a));
@@ -170,17 +170,17 @@ bool can_see_each_other(const geometry::Mesh &a, bool a_any_side, const geometry
 
 namespace {
 
-std::string object_label(const Scene &scene, std::size_t i) {
-    const Object &o = scene.objects[i];
+std::string object_label(const Scene& scene, std::size_t i) {
+    const Object& o = scene.objects[i];
     std::string s = "objects[" + std::to_string(i) + "] (";
     s += o.kind == ObjectKind::mesh ? o.mesh_source : std::string("quad");
     s += ", material \"" + scene.materials[o.material].name + "\")";
     return s;
 }
 
-void add_reason(std::map<Chain, std::string> &reasons, Chain chain,
-                const std::string &why) {
-    std::string &r = reasons[chain];
+void add_reason(std::map<Chain, std::string>& reasons, Chain chain,
+                const std::string& why) {
+    std::string& r = reasons[chain];
     r += (r.empty() ? "" : "; ") + why;
 }
 
@@ -208,14 +208,14 @@ constexpr std::size_t k_max_tested_components = 16;
 
 // Returns why an open dielectric mesh needs TT on its own (" has N surfaces ...": a
 // closed component, or two welded components that can see each other), or "".
-std::string self_tt_reason(const geometry::Mesh &mesh) {
+std::string self_tt_reason(const geometry::Mesh& mesh) {
     const std::vector<geometry::Mesh> parts = connected_components(mesh);
     if (parts.size() < 2)
         return "";
     const std::string n = std::to_string(parts.size());
     if (parts.size() > k_max_tested_components)
         return " is a dielectric with " + n + " separate surfaces (not tested pairwise)";
-    for (const geometry::Mesh &part : parts)
+    for (const geometry::Mesh& part : parts)
         if (part.usable_triangle_count() > 0 && is_closed(part))
             return " is a dielectric with a closed part";
     for (std::size_t a = 0; a < parts.size(); ++a)
@@ -230,7 +230,7 @@ std::string self_tt_reason(const geometry::Mesh &mesh) {
 
 }  // namespace
 
-EffectAnalysis analyze_effects(const Scene &scene) {
+EffectAnalysis analyze_effects(const Scene& scene) {
     std::map<Chain, std::string> reasons;
     std::vector<std::string> notes;
     if (scene.lights.empty()) {
@@ -243,7 +243,7 @@ EffectAnalysis analyze_effects(const Scene &scene) {
     }
     std::vector<std::size_t> specular;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-        const Material &m = scene.material_of(i);
+        const Material& m = scene.material_of(i);
         if (!m.is_specular())
             continue;
         if (scene.mesh_of(i).usable_triangle_count() == 0) {
@@ -257,7 +257,7 @@ EffectAnalysis analyze_effects(const Scene &scene) {
         return assemble({}, notes, true);
     }
     for (std::size_t i : specular) {
-        const Object &o = scene.objects[i];
+        const Object& o = scene.objects[i];
         const std::string label = object_label(scene, i);
         if (scene.material_of(i).type == MaterialType::conductor) {
             add_reason(reasons, Chain::R, label + " is a conductor");
@@ -305,7 +305,7 @@ EffectAnalysis analyze_effects(const Scene &scene) {
     return assemble(std::move(reasons), std::move(notes), true);
 }
 
-EffectAnalysis explicit_effects(const Scene &scene, const std::vector<Chain> &chains) {
+EffectAnalysis explicit_effects(const Scene& scene, const std::vector<Chain>& chains) {
     std::map<Chain, std::string> reasons;
     std::vector<std::string> notes;
     bool conductor = false, dielectric = false;
@@ -328,7 +328,7 @@ EffectAnalysis explicit_effects(const Scene &scene, const std::vector<Chain> &ch
     return assemble(std::move(reasons), std::move(notes), false);
 }
 
-std::string describe(const EffectAnalysis &analysis) {
+std::string describe(const EffectAnalysis& analysis) {
     std::string s = analysis.automatic ? "effects (auto): [" : "effects (explicit): [";
     for (std::size_t k = 0; k < analysis.chains.size(); ++k)
         s += (k ? ", " : "") + std::string(chain_name(analysis.chains[k]));
@@ -336,7 +336,7 @@ std::string describe(const EffectAnalysis &analysis) {
     for (std::size_t k = 0; k < analysis.chains.size(); ++k)
         s += "  " + std::string(chain_name(analysis.chains[k])) + ": " +
              analysis.reasons[k] + "\n";
-    for (const std::string &note : analysis.notes)
+    for (const std::string& note : analysis.notes)
         s += "  note: " + note + "\n";
     return s;
 }

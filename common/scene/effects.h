@@ -47,29 +47,29 @@ struct EffectAnalysis {
 // - two different specular objects A, B that can see each other (see can_see_each_other)
 //   -> RR (both conductors), RT and TR (one of each), TT (both dielectrics).
 // Conservative: a chain is left out only when it cannot carry light.
-EffectAnalysis analyze_effects(const Scene &scene);
+EffectAnalysis analyze_effects(const Scene& scene);
 
 // Returns the analysis of an explicit list (already validated), with a note for each
 // chain the scene has no material for.
-EffectAnalysis explicit_effects(const Scene &scene, const std::vector<Chain> &chains);
+EffectAnalysis explicit_effects(const Scene& scene, const std::vector<Chain>& chains);
 
 // True when every edge (after welding positions that are bitwise equal) is shared by
 // exactly two triangles. Zero-length edges are ignored; an empty mesh is not closed.
-bool is_closed(const geometry::Mesh &mesh);
+bool is_closed(const geometry::Mesh& mesh);
 
 // Returns the connected components of the mesh (triangles connected through welded
 // vertices), each as a mesh with the same positions array, in order of first triangle.
-std::vector<geometry::Mesh> connected_components(const geometry::Mesh &mesh);
+std::vector<geometry::Mesh> connected_components(const geometry::Mesh& mesh);
 
 // Cheap conservative mutual visibility: true when some non-degenerate triangle of `a` has
 // a corner of b's bounding box strictly on its front side and some triangle of `b` has a
 // corner of a's box strictly on its front side. `*_any_side`: both sides count as front
 // (dielectrics, two-sided objects); otherwise the front is the side the corner normals
 // point to. False negatives are impossible for straight segments between the surfaces.
-bool can_see_each_other(const geometry::Mesh &a, bool a_any_side, const geometry::Mesh &b,
+bool can_see_each_other(const geometry::Mesh& a, bool a_any_side, const geometry::Mesh& b,
                         bool b_any_side);
 
 // Returns a multi-line description: the chain list, one line per reason and note.
-std::string describe(const EffectAnalysis &analysis);
+std::string describe(const EffectAnalysis& analysis);
 
 }  // namespace caustics::scene

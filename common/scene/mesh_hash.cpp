@@ -14,7 +14,7 @@ namespace caustics::scene {
 
 namespace {
 
-void append_u64(std::vector<std::uint8_t> &out, std::uint64_t v) {
+void append_u64(std::vector<std::uint8_t>& out, std::uint64_t v) {
     for (int k = 0; k < 8; ++k)
         out.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
 }
@@ -28,7 +28,7 @@ std::uint64_t canonical_bits(double x) {
 
 }  // namespace
 
-std::vector<std::uint8_t> canonical_mesh_bytes(const geometry::Mesh &mesh) {
+std::vector<std::uint8_t> canonical_mesh_bytes(const geometry::Mesh& mesh) {
     std::vector<std::uint8_t> out;
     out.reserve(k_mesh_hash_tag.size() + 9 + mesh.triangle_count() * 18 * 8);
     for (char c : k_mesh_hash_tag)
@@ -50,7 +50,7 @@ std::vector<std::uint8_t> canonical_mesh_bytes(const geometry::Mesh &mesh) {
     return out;
 }
 
-MeshHash hash_mesh(const geometry::Mesh &mesh) {
+MeshHash hash_mesh(const geometry::Mesh& mesh) {
     const std::vector<std::uint8_t> bytes = canonical_mesh_bytes(mesh);
     const XXH128_hash_t h = XXH3_128bits(bytes.data(), bytes.size());
     XXH128_canonical_t canonical;
@@ -94,12 +94,12 @@ std::optional<MeshHash> MeshHash::from_hex(std::string_view hex) {
     return h;
 }
 
-std::string describe_hash_input(const geometry::Mesh &mesh, std::size_t max_triangles) {
+std::string describe_hash_input(const geometry::Mesh& mesh, std::size_t max_triangles) {
     std::string s;
     s += "tag: \"" + std::string(k_mesh_hash_tag) + "\\0\"\n";
     s += "triangles: " + std::to_string(mesh.triangle_count()) + "\n";
     char buf[256];
-    auto vec = [&](const Vec3 &v) {
+    auto vec = [&](const Vec3& v) {
         std::snprintf(buf, sizeof buf, " (%.17g %.17g %.17g)", v.x == 0.0 ? 0.0 : v.x,
                       v.y == 0.0 ? 0.0 : v.y, v.z == 0.0 ? 0.0 : v.z);
         return std::string(buf);

@@ -41,15 +41,15 @@ struct MeshHash {
 };
 
 // Returns the canonical bytes described above.
-std::vector<std::uint8_t> canonical_mesh_bytes(const geometry::Mesh &mesh);
+std::vector<std::uint8_t> canonical_mesh_bytes(const geometry::Mesh& mesh);
 
 // Returns XXH3-128 of canonical_mesh_bytes(mesh).
-MeshHash hash_mesh(const geometry::Mesh &mesh);
+MeshHash hash_mesh(const geometry::Mesh& mesh);
 
 // Returns a text dump of what is hashed (tag, count, then the first max_triangles
 // triangles with positions and normals printed with 17 significant digits), for
 // --debug-key style output.
-std::string describe_hash_input(const geometry::Mesh &mesh,
+std::string describe_hash_input(const geometry::Mesh& mesh,
                                 std::size_t max_triangles = 8);
 
 }  // namespace caustics::scene

@@ -76,7 +76,7 @@ public:
     }
 
 private:
-    tl::unexpected<Error> error(const std::string &what) const {
+    tl::unexpected<Error> error(const std::string& what) const {
         return fail(ErrorCode::invalid_argument,
                     std::string(m_name) + ":" + std::to_string(m_line) + ": " + what);
     }
@@ -99,7 +99,7 @@ private:
         return value;
     }
 
-    Result<Vec3> parse_vec3(const std::vector<std::string_view> &tokens,
+    Result<Vec3> parse_vec3(const std::vector<std::string_view>& tokens,
                             std::string_view field) const {
         Vec3 v(0.0);
         for (int k = 0; k < 3; ++k) {
@@ -173,7 +173,7 @@ private:
         return c;
     }
 
-    Result<void> parse_face(const std::vector<std::string_view> &tokens) {
+    Result<void> parse_face(const std::vector<std::string_view>& tokens) {
         if (tokens.size() < 4)
             return error("face with " + std::to_string(tokens.size() - 1) +
                          " vertices (at least 3 are needed)");
@@ -192,7 +192,7 @@ private:
             ++m_faces_without_normals;
         // Fan triangulation: (c0, c_k, c_{k+1}) for k = 1 .. n-2 (CONTRACT.md).
         for (std::size_t k = 1; k + 1 < corners.size(); ++k) {
-            const Corner *tri[3] = {&corners[0], &corners[k], &corners[k + 1]};
+            const Corner* tri[3] = {&corners[0], &corners[k], &corners[k + 1]};
             std::array<std::uint32_t, 3> indices{};
             std::array<Vec3, 3> normals{Vec3(0.0), Vec3(0.0), Vec3(0.0)};
             std::array<bool, 3> missing{false, false, false};
@@ -255,7 +255,7 @@ Result<geometry::Mesh> parse_obj(std::string_view text, std::string_view display
     return parser.parse(text);
 }
 
-Result<std::string> read_text_file(const std::filesystem::path &path,
+Result<std::string> read_text_file(const std::filesystem::path& path,
                                    std::string_view what) {
     // Paths are quoted escaped and, past k_excerpt_path_chars, cut (excerpt.h).
     const std::string quoted =
@@ -281,14 +281,14 @@ Result<std::string> read_text_file(const std::filesystem::path &path,
     return buffer.str();
 }
 
-Result<geometry::Mesh> load_obj(const std::filesystem::path &path) {
+Result<geometry::Mesh> load_obj(const std::filesystem::path& path) {
     CAUSTICS_TRY_ASSIGN(const std::string text, read_text_file(path, "mesh file"));
     return parse_obj(text, path.string());
 }
 
-std::vector<std::string> mesh_warnings(const geometry::Mesh &mesh) {
+std::vector<std::string> mesh_warnings(const geometry::Mesh& mesh) {
     std::vector<std::string> warnings;
-    const auto &s = mesh.stats;
+    const auto& s = mesh.stats;
     if (s.degenerate_triangles > 0)
         warnings.push_back(mesh.name + ": " + std::to_string(s.degenerate_triangles) +
                            " of " + std::to_string(mesh.triangle_count()) +

@@ -27,15 +27,15 @@ Result<geometry::Mesh> parse_obj(std::string_view text, std::string_view display
 
 // Reads and parses an OBJ file; the display name is the path as given. Fails with
 // not_found / io_error naming the path when it cannot be read.
-Result<geometry::Mesh> load_obj(const std::filesystem::path &path);
+Result<geometry::Mesh> load_obj(const std::filesystem::path& path);
 
 // Returns the warnings to show for a loaded mesh (degenerate triangles, faces without
 // normals, zero-length normals), one line each, naming mesh.name and the count.
-std::vector<std::string> mesh_warnings(const geometry::Mesh &mesh);
+std::vector<std::string> mesh_warnings(const geometry::Mesh& mesh);
 
 // Reads a whole file into a string. Fails with not_found (missing or not a regular file)
 // or io_error, naming `what` (e.g. "mesh file") and the path.
-Result<std::string> read_text_file(const std::filesystem::path &path,
+Result<std::string> read_text_file(const std::filesystem::path& path,
                                    std::string_view what);
 
 }  // namespace caustics::scene

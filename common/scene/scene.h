@@ -128,10 +128,10 @@ struct Scene {
     std::vector<std::string> warnings;  // one line each, naming the file
     SceneCounters counters;
 
-    const geometry::Mesh &mesh_of(std::size_t object) const {
+    const geometry::Mesh& mesh_of(std::size_t object) const {
         return meshes[objects[object].mesh_index];
     }
-    const Material &material_of(std::size_t object) const {
+    const Material& material_of(std::size_t object) const {
         return materials[objects[object].material];
     }
 };
@@ -146,10 +146,10 @@ struct Scene {
 // row-major, last row 0 0 0 1} or any of {"scale": s | [3], "rotate_deg": {"axis": [3],
 // "angle": degrees}, "translate": [3]} applied as scale, then rotate, then translate.
 Result<Scene> parse_scene(std::string_view json_text,
-                          const std::filesystem::path &base_dir,
+                          const std::filesystem::path& base_dir,
                           std::string_view display_name);
 
 // Reads `path` and parses it with base_dir = its directory and the path as display name.
-Result<Scene> load_scene(const std::filesystem::path &path);
+Result<Scene> load_scene(const std::filesystem::path& path);
 
 }  // namespace caustics::scene

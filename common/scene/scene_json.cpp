@@ -19,14 +19,14 @@ namespace {
 using Json = nlohmann::ordered_json;
 namespace fs = std::filesystem;
 
-std::string join(const std::string &path, std::string_view key) {
+std::string join(const std::string& path, std::string_view key) {
     return path.empty() ? std::string(key) : path + "." + std::string(key);
 }
-std::string index(const std::string &path, std::size_t i) {
+std::string index(const std::string& path, std::size_t i) {
     return path + "[" + std::to_string(i) + "]";
 }
 
-const char *type_name(const Json &j) {
+const char* type_name(const Json& j) {
     switch (j.type()) {
     case Json::value_t::null: return "null";
     case Json::value_t::object: return "an object";
@@ -54,7 +54,7 @@ std::string list(std::initializer_list<std::string_view> names) {
 // silently), with the field path of the object that holds it.
 class DuplicateKeyDetector {
 public:
-    bool on_event(nlohmann::json::parse_event_t event, const Json &parsed) {
+    bool on_event(nlohmann::json::parse_event_t event, const Json& parsed) {
         using E = nlohmann::json::parse_event_t;
         switch (event) {
         case E::object_start:
@@ -71,7 +71,7 @@ public:
             if (m_frames.empty())
                 break;
             const std::string key = parsed.is_string() ? parsed.get<std::string>() : "";
-            Frame &top = m_frames.back();
+            Frame& top = m_frames.back();
             if (!top.keys.insert(key).second && m_duplicate.empty())
                 m_duplicate = join(path_to_top(), excerpt(key));
             top.last_key = excerpt(key);  // for field paths in messages
@@ -81,13 +81,13 @@ public:
         }
         return true;
     }
-    const std::string &duplicate() const { return m_duplicate; }
+    const std::string& duplicate() const { return m_duplicate; }
 
     // Returns the field path of the value being parsed (where a parse error happened).
     std::string current_path() const {
         if (m_frames.empty())
             return "";
-        const Frame &top = m_frames.back();
+        const Frame& top = m_frames.back();
         const std::string path = path_to_top();
         return top.array ? index(path, top.elements) : join(path, top.last_key);
     }
@@ -106,7 +106,7 @@ private:
     std::string path_to_top() const {
         std::string path;
         for (std::size_t k = 0; k + 1 < m_frames.size(); ++k) {
-            const Frame &f = m_frames[k];
+            const Frame& f = m_frames[k];
             path = f.array ? index(path, f.elements - 1) : join(path, f.last_key);
         }
         return path;
@@ -117,7 +117,7 @@ private:
 
 class SceneParser {
 public:
-    SceneParser(const fs::path &base_dir, std::string_view display_name)
+    SceneParser(const fs::path& base_dir, std::string_view display_name)
         : m_file(display_name) {
         m_scene.display_name = std::string(display_name);
         m_scene.base_dir = base_dir;
@@ -131,11 +131,11 @@ public:
 
 private:
     // ---- messages -------------------------------------------------------------------
-    tl::unexpected<Error> error(const std::string &path, const std::string &what,
+    tl::unexpected<Error> error(const std::string& path, const std::string& what,
                                 ErrorCode code = ErrorCode::invalid_argument) const {
         return fail(code, m_file + ": " + (path.empty() ? "" : path + ": ") + what);
     }
-    void warn(const std::string &path, const std::string &what) {
+    void warn(const std::string& path, const std::string& what) {
         m_scene.warnings.push_back(m_file + ": " + (path.empty() ? "" : path + ": ") +
                                    what);
     }
@@ -146,10 +146,10 @@ private:
         try {
             root = Json::parse(
                 text.begin(), text.end(),
-                [&detector](int, nlohmann::json::parse_event_t event, Json &parsed) {
+                [&detector](int, nlohmann::json::parse_event_t event, Json& parsed) {
                     return detector.on_event(event, parsed);
                 });
-        } catch (const nlohmann::json::parse_error &e) {
+        } catch (const nlohmann::json::parse_error& e) {
             // Report line:column computed from the byte offset, and nlohmann's reason.
             std::size_t line = 1, column = 1;
             const std::size_t end =
@@ -183,7 +183,7 @@ private:
                         m_file + ":" + std::to_string(line) + ":" +
                             std::to_string(column) + ": malformed JSON" +
                             (at.empty() ? "" : " at " + at) + ": " + reason);
-        } catch (const nlohmann::json::out_of_range &e) {
+        } catch (const nlohmann::json::out_of_range& e) {
             // A number that overflows a double (e.g. 1e999): nlohmann reports no
             // position, the tracker knows the field.
             std::string token = e.what();
@@ -191,7 +191,7 @@ private:
             token = quote == std::string::npos ? "" : token.substr(quote);
             return error(detector.current_path(),
                          "non-finite number (overflows a double: " + excerpt(token) + ")");
-        } catch (const nlohmann::json::exception &e) {
+        } catch (const nlohmann::json::exception& e) {
             return fail(ErrorCode::invalid_argument,
                         m_file + ": malformed JSON: " + excerpt(e.what(), 4 * k_excerpt_chars));
         }
@@ -201,7 +201,7 @@ private:
     }
 
     // ---- typed accessors ------------------------------------------------------------
-    Result<void> expect_object(const Json &j, const std::string &path) const {
+    Result<void> expect_object(const Json& j, const std::string& path) const {
         if (!j.is_object())
             return error(path.empty() ? "top level" : path,
                          std::string("expected an object, got ") + type_name(j));
@@ -209,7 +209,7 @@ private:
     }
 
     // Fails on the first key of `j` not in `allowed`.
-    Result<void> check_keys(const Json &j, const std::string &path,
+    Result<void> check_keys(const Json& j, const std::string& path,
                             std::initializer_list<std::string_view> allowed) const {
         for (const auto &[key, value] : j.items()) {
             bool known = false;
@@ -224,19 +224,19 @@ private:
         return {};
     }
 
-    Result<const Json *> require(const Json &j, const std::string &path,
+    Result<const Json*> require(const Json& j, const std::string& path,
                                  std::string_view key) const {
         const auto it = j.find(std::string(key));
         if (it == j.end())
             return error(join(path, key), "missing required field");
         return &*it;
     }
-    static const Json *optional(const Json &j, std::string_view key) {
+    static const Json* optional(const Json& j, std::string_view key) {
         const auto it = j.find(std::string(key));
         return it == j.end() ? nullptr : &*it;
     }
 
-    Result<Real> number(const Json &j, const std::string &path) const {
+    Result<Real> number(const Json& j, const std::string& path) const {
         if (!j.is_number())
             return error(path, std::string("expected a number, got ") + type_name(j));
         const Real v = j.get<Real>();
@@ -245,7 +245,7 @@ private:
                          "non-finite number (NaN or infinity; e.g. 1e999 overflows)");
         return v;
     }
-    Result<Real> number_at_least(const Json &j, const std::string &path, Real lower,
+    Result<Real> number_at_least(const Json& j, const std::string& path, Real lower,
                                  bool strict) const {
         CAUSTICS_TRY_ASSIGN(const Real v, number(j, path));
         if (strict ? !(v > lower) : !(v >= lower))
@@ -259,7 +259,7 @@ private:
         return buf;
     }
     // Integers may be written as 512 or 512.0; the range is [lower, upper].
-    Result<std::int64_t> integer(const Json &j, const std::string &path,
+    Result<std::int64_t> integer(const Json& j, const std::string& path,
                                  std::int64_t lower, std::int64_t upper) const {
         CAUSTICS_TRY_ASSIGN(const Real v, number(j, path));
         std::int64_t value = 0;
@@ -288,7 +288,7 @@ private:
                                    (value < 0 && lower >= 0 ? ", negative" : "") + ")");
         return value;
     }
-    Result<Vec3> vec3(const Json &j, const std::string &path) const {
+    Result<Vec3> vec3(const Json& j, const std::string& path) const {
         if (!j.is_array() || j.size() != 3)
             return error(path,
                          std::string("expected an array of 3 numbers, got ") +
@@ -300,7 +300,7 @@ private:
         }
         return v;
     }
-    Result<Vec3> vec3_at_least(const Json &j, const std::string &path, Real lower,
+    Result<Vec3> vec3_at_least(const Json& j, const std::string& path, Real lower,
                                bool strict) const {
         CAUSTICS_TRY_ASSIGN(const Vec3 v, vec3(j, path));
         for (std::size_t k = 0; k < 3; ++k) {
@@ -308,12 +308,12 @@ private:
         }
         return v;
     }
-    Result<std::string> string(const Json &j, const std::string &path) const {
+    Result<std::string> string(const Json& j, const std::string& path) const {
         if (!j.is_string())
             return error(path, std::string("expected a string, got ") + type_name(j));
         return j.get<std::string>();
     }
-    Result<bool> boolean(const Json &j, const std::string &path) const {
+    Result<bool> boolean(const Json& j, const std::string& path) const {
         if (!j.is_boolean())
             return error(path,
                          std::string("expected true or false, got ") + type_name(j));
@@ -321,56 +321,56 @@ private:
     }
 
     // ---- sections -------------------------------------------------------------------
-    Result<void> parse_root(const Json &root) {
+    Result<void> parse_root(const Json& root) {
         CAUSTICS_TRY(expect_object(root, ""));
         CAUSTICS_TRY(check_keys(root, "",
                                 {"format", "camera", "lights", "materials", "objects",
                                  "caustics", "render"}));
-        CAUSTICS_TRY_ASSIGN(const Json *format, require(root, "", "format"));
+        CAUSTICS_TRY_ASSIGN(const Json* format, require(root, "", "format"));
         CAUSTICS_TRY_ASSIGN(const std::string f, string(*format, "format"));
         if (f != k_scene_format)
             return error("format", "unsupported format \"" + excerpt(f) + "\" (expected \"" +
                                        std::string(k_scene_format) + "\")");
-        if (const Json *camera = optional(root, "camera"))
+        if (const Json* camera = optional(root, "camera"))
             CAUSTICS_TRY(parse_camera(*camera));
-        CAUSTICS_TRY_ASSIGN(const Json *lights, require(root, "", "lights"));
+        CAUSTICS_TRY_ASSIGN(const Json* lights, require(root, "", "lights"));
         CAUSTICS_TRY(parse_lights(*lights));
-        CAUSTICS_TRY_ASSIGN(const Json *materials, require(root, "", "materials"));
+        CAUSTICS_TRY_ASSIGN(const Json* materials, require(root, "", "materials"));
         CAUSTICS_TRY(parse_materials(*materials));
-        CAUSTICS_TRY_ASSIGN(const Json *objects, require(root, "", "objects"));
-        if (const Json *caustics = optional(root, "caustics"))
+        CAUSTICS_TRY_ASSIGN(const Json* objects, require(root, "", "objects"));
+        if (const Json* caustics = optional(root, "caustics"))
             CAUSTICS_TRY(parse_caustics(*caustics));
-        if (const Json *render = optional(root, "render"))
+        if (const Json* render = optional(root, "render"))
             CAUSTICS_TRY(parse_render(*render));
         CAUSTICS_TRY(parse_objects(*objects));
         finish();
         return {};
     }
 
-    Result<void> parse_camera(const Json &j) {
+    Result<void> parse_camera(const Json& j) {
         const std::string p = "camera";
         CAUSTICS_TRY(expect_object(j, p));
         CAUSTICS_TRY(check_keys(
             j, p, {"eye", "target", "up", "fov_deg", "fov_axis", "width", "height"}));
-        Camera &c = m_scene.camera;
+        Camera& c = m_scene.camera;
         c.specified = true;
-        if (const Json *v = optional(j, "eye")) {
+        if (const Json* v = optional(j, "eye")) {
             CAUSTICS_TRY_ASSIGN(c.eye, vec3(*v, join(p, "eye")));
         }
-        if (const Json *v = optional(j, "target")) {
+        if (const Json* v = optional(j, "target")) {
             CAUSTICS_TRY_ASSIGN(c.target, vec3(*v, join(p, "target")));
         }
-        if (const Json *v = optional(j, "up")) {
+        if (const Json* v = optional(j, "up")) {
             CAUSTICS_TRY_ASSIGN(c.up, vec3(*v, join(p, "up")));
         }
-        if (const Json *v = optional(j, "fov_deg")) {
+        if (const Json* v = optional(j, "fov_deg")) {
             CAUSTICS_TRY_ASSIGN(c.fov_deg,
                                 number_at_least(*v, join(p, "fov_deg"), 0.0, true));
             if (!(c.fov_deg < 180.0))
                 return error(join(p, "fov_deg"),
                              "must be < 180 (got " + format_real(c.fov_deg) + ")");
         }
-        if (const Json *v = optional(j, "fov_axis")) {
+        if (const Json* v = optional(j, "fov_axis")) {
             CAUSTICS_TRY_ASSIGN(const std::string axis, string(*v, join(p, "fov_axis")));
             if (axis == "x")
                 c.fov_axis = FovAxis::x;
@@ -380,11 +380,11 @@ private:
                 return error(join(p, "fov_axis"),
                              "expected \"x\" or \"y\", got \"" + excerpt(axis) + "\"");
         }
-        if (const Json *v = optional(j, "width")) {
+        if (const Json* v = optional(j, "width")) {
             CAUSTICS_TRY_ASSIGN(const auto w, integer(*v, join(p, "width"), 1, 1 << 16));
             c.width = static_cast<int>(w);
         }
-        if (const Json *v = optional(j, "height")) {
+        if (const Json* v = optional(j, "height")) {
             CAUSTICS_TRY_ASSIGN(const auto h, integer(*v, join(p, "height"), 1, 1 << 16));
             c.height = static_cast<int>(h);
         }
@@ -404,25 +404,25 @@ private:
         return {};
     }
 
-    Result<void> parse_lights(const Json &j) {
+    Result<void> parse_lights(const Json& j) {
         if (!j.is_array())
             return error("lights", std::string("expected an array, got ") + type_name(j));
         if (j.empty())
             return error("lights", "no lights (at least one point light is required)");
         for (std::size_t i = 0; i < j.size(); ++i) {
             const std::string p = index("lights", i);
-            const Json &l = j[i];
+            const Json& l = j[i];
             CAUSTICS_TRY(expect_object(l, p));
             CAUSTICS_TRY(check_keys(l, p, {"type", "position", "intensity"}));
-            CAUSTICS_TRY_ASSIGN(const Json *type, require(l, p, "type"));
+            CAUSTICS_TRY_ASSIGN(const Json* type, require(l, p, "type"));
             CAUSTICS_TRY_ASSIGN(const std::string t, string(*type, join(p, "type")));
             if (t != "point")
                 return error(join(p, "type"),
                              "unsupported light type \"" + excerpt(t) + "\" (only \"point\")");
             PointLight light;
-            CAUSTICS_TRY_ASSIGN(const Json *pos, require(l, p, "position"));
+            CAUSTICS_TRY_ASSIGN(const Json* pos, require(l, p, "position"));
             CAUSTICS_TRY_ASSIGN(light.position, vec3(*pos, join(p, "position")));
-            CAUSTICS_TRY_ASSIGN(const Json *intensity, require(l, p, "intensity"));
+            CAUSTICS_TRY_ASSIGN(const Json* intensity, require(l, p, "intensity"));
             CAUSTICS_TRY_ASSIGN(
                 light.intensity,
                 vec3_at_least(*intensity, join(p, "intensity"), 0.0, false));
@@ -433,7 +433,7 @@ private:
         return {};
     }
 
-    Result<void> parse_materials(const Json &j) {
+    Result<void> parse_materials(const Json& j) {
         if (!j.is_object())
             return error("materials",
                          std::string("expected an object, got ") + type_name(j));
@@ -442,14 +442,14 @@ private:
             if (name.empty())
                 return error("materials", "empty material name");
             CAUSTICS_TRY(expect_object(m, p));
-            CAUSTICS_TRY_ASSIGN(const Json *type, require(m, p, "type"));
+            CAUSTICS_TRY_ASSIGN(const Json* type, require(m, p, "type"));
             CAUSTICS_TRY_ASSIGN(const std::string t, string(*type, join(p, "type")));
             Material mat;
             mat.name = name;
             if (t == "diffuse") {
                 mat.type = MaterialType::diffuse;
                 CAUSTICS_TRY(check_keys(m, p, {"type", "albedo"}));
-                CAUSTICS_TRY_ASSIGN(const Json *albedo, require(m, p, "albedo"));
+                CAUSTICS_TRY_ASSIGN(const Json* albedo, require(m, p, "albedo"));
                 CAUSTICS_TRY_ASSIGN(
                     mat.albedo, vec3_at_least(*albedo, join(p, "albedo"), 0.0, false));
                 for (int k = 0; k < 3; ++k)
@@ -460,15 +460,15 @@ private:
             } else if (t == "conductor") {
                 mat.type = MaterialType::conductor;
                 CAUSTICS_TRY(check_keys(m, p, {"type", "eta", "k"}));
-                CAUSTICS_TRY_ASSIGN(const Json *eta, require(m, p, "eta"));
+                CAUSTICS_TRY_ASSIGN(const Json* eta, require(m, p, "eta"));
                 CAUSTICS_TRY_ASSIGN(mat.eta,
                                     vec3_at_least(*eta, join(p, "eta"), 0.0, true));
-                CAUSTICS_TRY_ASSIGN(const Json *k, require(m, p, "k"));
+                CAUSTICS_TRY_ASSIGN(const Json* k, require(m, p, "k"));
                 CAUSTICS_TRY_ASSIGN(mat.k, vec3_at_least(*k, join(p, "k"), 0.0, false));
             } else if (t == "dielectric") {
                 mat.type = MaterialType::dielectric;
                 CAUSTICS_TRY(check_keys(m, p, {"type", "ior"}));
-                CAUSTICS_TRY_ASSIGN(const Json *ior, require(m, p, "ior"));
+                CAUSTICS_TRY_ASSIGN(const Json* ior, require(m, p, "ior"));
                 CAUSTICS_TRY_ASSIGN(mat.ior,
                                     number_at_least(*ior, join(p, "ior"), 0.0, true));
             } else {
@@ -481,14 +481,14 @@ private:
         return {};
     }
 
-    Result<void> parse_caustics(const Json &j) {
+    Result<void> parse_caustics(const Json& j) {
         const std::string p = "caustics";
         CAUSTICS_TRY(expect_object(j, p));
         CAUSTICS_TRY(check_keys(
             j, p,
             {"effects", "grid_resolution", "alpha", "sigma", "min_box", "tolerance"}));
-        CausticsParams &c = m_scene.caustics;
-        if (const Json *e = optional(j, "effects")) {
+        CausticsParams& c = m_scene.caustics;
+        if (const Json* e = optional(j, "effects")) {
             const std::string ep = join(p, "effects");
             if (e->is_string()) {
                 if (e->get<std::string>() != "auto")
@@ -519,7 +519,7 @@ private:
                                  type_name(*e));
             }
         }
-        if (const Json *v = optional(j, "grid_resolution")) {
+        if (const Json* v = optional(j, "grid_resolution")) {
             CAUSTICS_TRY_ASSIGN(const auto res,
                                 integer(*v, join(p, "grid_resolution"), 1, 16384));
             c.grid_resolution = static_cast<int>(res);
@@ -528,11 +528,11 @@ private:
         // follow the service's rules (bounds::check_bound_params).
         Result<void> read;
         const bounds::BoundParams defaults;
-        bounds::for_each_bound_param(defaults, [&](const bounds::BoundParamInfo &info,
+        bounds::for_each_bound_param(defaults, [&](const bounds::BoundParamInfo& info,
                                                    const auto &) {
             if (!read || !info.scene_field)
                 return;
-            if (const Json *v = optional(j, info.name)) {
+            if (const Json* v = optional(j, info.name)) {
                 auto value = number(*v, join(p, info.name));
                 if (!value)
                     read = tl::unexpected(value.error());
@@ -543,7 +543,7 @@ private:
         CAUSTICS_TRY(read);
         if (const auto problem = bounds::check_bound_params(bounds::bound_params_of(m_scene))) {
             Real got = 0.0;
-            bounds::for_each_bound_param(defaults, [&](const bounds::BoundParamInfo &info,
+            bounds::for_each_bound_param(defaults, [&](const bounds::BoundParamInfo& info,
                                                        const auto &) {
                 if (info.scene_field && problem->field == info.name)
                     got = c.*info.scene_field;
@@ -554,20 +554,20 @@ private:
         return {};
     }
 
-    Result<void> parse_render(const Json &j) {
+    Result<void> parse_render(const Json& j) {
         const std::string p = "render";
         CAUSTICS_TRY(expect_object(j, p));
         CAUSTICS_TRY(check_keys(j, p, {"spp", "gamma", "seed"}));
-        RenderParams &r = m_scene.render;
-        if (const Json *v = optional(j, "spp")) {
+        RenderParams& r = m_scene.render;
+        if (const Json* v = optional(j, "spp")) {
             CAUSTICS_TRY_ASSIGN(const auto spp, integer(*v, join(p, "spp"), 1, 1 << 24));
             r.spp = static_cast<int>(spp);
         }
-        if (const Json *v = optional(j, "gamma")) {
+        if (const Json* v = optional(j, "gamma")) {
             CAUSTICS_TRY_ASSIGN(r.gamma,
                                 number_at_least(*v, join(p, "gamma"), 0.0, true));
         }
-        if (const Json *v = optional(j, "seed")) {
+        if (const Json* v = optional(j, "seed")) {
             // Any 64-bit unsigned value; written with a fraction or exponent (3.0, 1e3)
             // only up to 2^53, where doubles are exact.
             const std::string sp = join(p, "seed");
@@ -596,11 +596,11 @@ private:
 
     // "transform": {"matrix": [16]} | {"scale", "rotate_deg", "translate"} (S, then R,
     // then T).
-    Result<geometry::Transform> parse_transform(const Json &j, const std::string &p) {
+    Result<geometry::Transform> parse_transform(const Json& j, const std::string& p) {
         CAUSTICS_TRY(expect_object(j, p));
         CAUSTICS_TRY(check_keys(j, p, {"translate", "scale", "rotate_deg", "matrix"}));
         geometry::Transform t;
-        if (const Json *m = optional(j, "matrix")) {
+        if (const Json* m = optional(j, "matrix")) {
             const std::string mp = join(p, "matrix");
             if (j.size() != 1)
                 return error(mp, "\"matrix\" cannot be combined with translate, scale or "
@@ -621,7 +621,7 @@ private:
             t = geometry::Transform::from_rows(rows);
         } else {
             geometry::Transform s, r, tr;
-            if (const Json *v = optional(j, "scale")) {
+            if (const Json* v = optional(j, "scale")) {
                 const std::string sp = join(p, "scale");
                 Vec3 scale(1.0);
                 if (v->is_number()) {
@@ -641,20 +641,20 @@ private:
                                              format_real(scale[k]) + ")");
                 s = geometry::Transform::scale(scale);
             }
-            if (const Json *v = optional(j, "rotate_deg")) {
+            if (const Json* v = optional(j, "rotate_deg")) {
                 const std::string rp = join(p, "rotate_deg");
                 CAUSTICS_TRY(expect_object(*v, rp));
                 CAUSTICS_TRY(check_keys(*v, rp, {"axis", "angle"}));
-                CAUSTICS_TRY_ASSIGN(const Json *axis_j, require(*v, rp, "axis"));
+                CAUSTICS_TRY_ASSIGN(const Json* axis_j, require(*v, rp, "axis"));
                 CAUSTICS_TRY_ASSIGN(const Vec3 axis, vec3(*axis_j, join(rp, "axis")));
                 if (!(glm::length(axis) > 0.0))
                     return error(join(rp, "axis"), "rotation axis is zero");
-                CAUSTICS_TRY_ASSIGN(const Json *angle_j, require(*v, rp, "angle"));
+                CAUSTICS_TRY_ASSIGN(const Json* angle_j, require(*v, rp, "angle"));
                 CAUSTICS_TRY_ASSIGN(const Real angle,
                                     number(*angle_j, join(rp, "angle")));
                 r = geometry::Transform::rotate_deg(axis, angle);
             }
-            if (const Json *v = optional(j, "translate")) {
+            if (const Json* v = optional(j, "translate")) {
                 CAUSTICS_TRY_ASSIGN(const Vec3 offset, vec3(*v, join(p, "translate")));
                 tr = geometry::Transform::translate(offset);
             }
@@ -668,8 +668,8 @@ private:
         return t;
     }
 
-    Result<geometry::Mesh> load_mesh(const std::string &source, const std::string &p,
-                                     fs::path &resolved) {
+    Result<geometry::Mesh> load_mesh(const std::string& source, const std::string& p,
+                                     fs::path& resolved) {
         fs::path path(source);
         resolved =
             (path.is_absolute() ? path : m_scene.base_dir / path).lexically_normal();
@@ -687,7 +687,7 @@ private:
         return std::move(*mesh);
     }
 
-    Result<void> parse_objects(const Json &j) {
+    Result<void> parse_objects(const Json& j) {
         if (!j.is_array())
             return error("objects",
                          std::string("expected an array, got ") + type_name(j));
@@ -698,7 +698,7 @@ private:
         return {};
     }
 
-    static geometry::Mesh quad_mesh(const geometry::Receiver &q, std::string name) {
+    static geometry::Mesh quad_mesh(const geometry::Receiver& q, std::string name) {
         geometry::Mesh m;
         m.name = std::move(name);
         m.positions = {q.origin, q.origin + q.edge_u, q.origin + q.edge_u + q.edge_v,
@@ -710,18 +710,18 @@ private:
         return m;
     }
 
-    Result<void> parse_object(const Json &o, std::size_t i) {
+    Result<void> parse_object(const Json& o, std::size_t i) {
         const std::string p = index("objects", i);
         CAUSTICS_TRY(expect_object(o, p));
         CAUSTICS_TRY(check_keys(
             o, p, {"mesh", "quad", "material", "receiver", "two_sided", "transform"}));
         Object obj;
-        const Json *mesh_j = optional(o, "mesh");
-        const Json *quad_j = optional(o, "quad");
+        const Json* mesh_j = optional(o, "mesh");
+        const Json* quad_j = optional(o, "quad");
         if ((mesh_j != nullptr) == (quad_j != nullptr))
             return error(p, "an object needs exactly one of \"mesh\" or \"quad\"");
 
-        CAUSTICS_TRY_ASSIGN(const Json *material_j, require(o, p, "material"));
+        CAUSTICS_TRY_ASSIGN(const Json* material_j, require(o, p, "material"));
         CAUSTICS_TRY_ASSIGN(const std::string material,
                             string(*material_j, join(p, "material")));
         bool found = false;
@@ -732,20 +732,20 @@ private:
             }
         if (!found) {
             std::string known;
-            for (const Material &m : m_scene.materials)
+            for (const Material& m : m_scene.materials)
                 known += (known.empty() ? "" : ", ") + excerpt(m.name);
             return error(join(p, "material"),
                          "unknown material \"" + excerpt(material) +
                              "\" (defined: " + (known.empty() ? "none" : known) + ")");
         }
         m_used_materials.insert(obj.material);
-        if (const Json *v = optional(o, "receiver")) {
+        if (const Json* v = optional(o, "receiver")) {
             CAUSTICS_TRY_ASSIGN(obj.receiver, boolean(*v, join(p, "receiver")));
         }
-        if (const Json *v = optional(o, "two_sided")) {
+        if (const Json* v = optional(o, "two_sided")) {
             CAUSTICS_TRY_ASSIGN(obj.two_sided, boolean(*v, join(p, "two_sided")));
         }
-        if (const Json *v = optional(o, "transform")) {
+        if (const Json* v = optional(o, "transform")) {
             CAUSTICS_TRY_ASSIGN(obj.transform, parse_transform(*v, join(p, "transform")));
         }
 
@@ -761,7 +761,7 @@ private:
             CAUSTICS_TRY_ASSIGN(
                 mesh, load_mesh(obj.mesh_source, join(p, "mesh"), obj.mesh_path));
             geometry::apply_transform(mesh, obj.transform);
-            for (const std::string &w : mesh_warnings(mesh))
+            for (const std::string& w : mesh_warnings(mesh))
                 warn(join(p, "mesh"), w);
         } else {
             obj.kind = ObjectKind::quad;
@@ -769,11 +769,11 @@ private:
             CAUSTICS_TRY(expect_object(*quad_j, qp));
             CAUSTICS_TRY(check_keys(*quad_j, qp, {"origin", "edge_u", "edge_v"}));
             geometry::Receiver q;
-            CAUSTICS_TRY_ASSIGN(const Json *origin, require(*quad_j, qp, "origin"));
+            CAUSTICS_TRY_ASSIGN(const Json* origin, require(*quad_j, qp, "origin"));
             CAUSTICS_TRY_ASSIGN(q.origin, vec3(*origin, join(qp, "origin")));
-            CAUSTICS_TRY_ASSIGN(const Json *eu, require(*quad_j, qp, "edge_u"));
+            CAUSTICS_TRY_ASSIGN(const Json* eu, require(*quad_j, qp, "edge_u"));
             CAUSTICS_TRY_ASSIGN(q.edge_u, vec3(*eu, join(qp, "edge_u")));
-            CAUSTICS_TRY_ASSIGN(const Json *ev, require(*quad_j, qp, "edge_v"));
+            CAUSTICS_TRY_ASSIGN(const Json* ev, require(*quad_j, qp, "edge_v"));
             CAUSTICS_TRY_ASSIGN(q.edge_v, vec3(*ev, join(qp, "edge_v")));
             q.origin = obj.transform.apply_point(q.origin);
             q.edge_u = obj.transform.apply_vector(q.edge_u);
@@ -783,7 +783,7 @@ private:
             obj.quad = q;
             mesh = quad_mesh(q, m_file + " " + qp);
             if (obj.receiver) {
-                const Material &mat = m_scene.materials[obj.material];
+                const Material& mat = m_scene.materials[obj.material];
                 if (mat.type != MaterialType::diffuse)
                     return error(join(p, "material"), "receiver material \"" + excerpt(mat.name) +
                                                           "\" must be diffuse");
@@ -814,7 +814,7 @@ private:
             m_scene.caustics.effects_auto
                 ? analyze_effects(m_scene)
                 : explicit_effects(m_scene, m_scene.caustics.explicit_effects);
-        for (const std::string &note : m_scene.effects.notes)
+        for (const std::string& note : m_scene.effects.notes)
             if (!m_scene.caustics.effects_auto)
                 warn("caustics.effects", note);
     }
@@ -828,13 +828,13 @@ private:
 }  // namespace
 
 Result<Scene> parse_scene(std::string_view json_text,
-                          const std::filesystem::path &base_dir,
+                          const std::filesystem::path& base_dir,
                           std::string_view display_name) {
     SceneParser parser(base_dir, display_name);
     return parser.parse(json_text);
 }
 
-Result<Scene> load_scene(const std::filesystem::path &path) {
+Result<Scene> load_scene(const std::filesystem::path& path) {
     auto text = read_text_file(path, "scene file");
     if (!text)
         return tl::unexpected(text.error());

@@ -14,7 +14,7 @@
 namespace caustics::render {
 namespace {
 
-double angle_between(const Vec3 &a, const Vec3 &b) {
+double angle_between(const Vec3& a, const Vec3& b) {
     // atan2 form: accurate for small and large angles.
     return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
 }

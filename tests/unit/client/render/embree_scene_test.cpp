@@ -25,7 +25,7 @@
 namespace caustics::render {
 namespace {
 
-constexpr const char *k_quad_scene = R"({
+constexpr const char* k_quad_scene = R"({
   "format": "caustics-scene/1",
   "lights": [{"type": "point", "position": [0, 0, 5], "intensity": [1, 1, 1]}],
   "materials": {"wall": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
@@ -37,7 +37,7 @@ constexpr const char *k_quad_scene = R"({
 
 // A receiver quad, a glass ball80 and the plane_low mirror (both loaded from the shared
 // meshes), and a second, rotated ball: curved and flat, shared and instanced meshes.
-constexpr const char *k_mixed_scene = R"({
+constexpr const char* k_mixed_scene = R"({
   "format": "caustics-scene/1",
   "lights": [{"type": "point", "position": [0.3, -0.5, 4.5], "intensity": [10, 10, 10]}],
   "materials": {
@@ -58,7 +58,7 @@ constexpr const char *k_mixed_scene = R"({
   ]
 })";
 
-scene::Scene load(const char *json, const char *name) {
+scene::Scene load(const char* json, const char* name) {
     return caustics::testing::parse_test_scene(json, name);
 }
 
@@ -70,11 +70,11 @@ struct BruteHit {
 
 // Nearest hit in double precision over every non-degenerate triangle; `slack` widens
 // (> 0) or shrinks (< 0) the triangles in barycentric units.
-std::optional<BruteHit> brute_force(const scene::Scene &sc, const Vec3 &o, const Vec3 &d,
+std::optional<BruteHit> brute_force(const scene::Scene& sc, const Vec3& o, const Vec3& d,
                                     double t_min, double t_max, double slack) {
     std::optional<BruteHit> best;
     for (std::size_t obj = 0; obj < sc.objects.size(); ++obj) {
-        const geometry::Mesh &m = sc.mesh_of(obj);
+        const geometry::Mesh& m = sc.mesh_of(obj);
         for (std::size_t tri = 0; tri < m.triangle_count(); ++tri) {
             if (m.is_degenerate(tri))
                 continue;
@@ -102,7 +102,7 @@ std::optional<BruteHit> brute_force(const scene::Scene &sc, const Vec3 &o, const
     return best;
 }
 
-bool same_triangle(const std::optional<BruteHit> &a, const std::optional<BruteHit> &b) {
+bool same_triangle(const std::optional<BruteHit>& a, const std::optional<BruteHit>& b) {
     if (!a || !b)
         return !a && !b;
     return a->object == b->object && a->triangle == b->triangle;
@@ -110,7 +110,7 @@ bool same_triangle(const std::optional<BruteHit> &a, const std::optional<BruteHi
 
 // A random ray aimed at (near) a random triangle of a random object, from a random
 // origin in a sphere of radius 8, so most rays hit and many cross several objects.
-void random_ray(const scene::Scene &sc, std::mt19937_64 &rng, Vec3 &o, Vec3 &d) {
+void random_ray(const scene::Scene& sc, std::mt19937_64& rng, Vec3& o, Vec3& d) {
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::normal_distribution<double> gauss(0.0, 1.0);
     const auto pick = [&](std::size_t count) {
@@ -118,7 +118,7 @@ void random_ray(const scene::Scene &sc, std::mt19937_64 &rng, Vec3 &o, Vec3 &d) 
                                        unit(rng) * static_cast<double>(count)));
     };
     const std::size_t obj = pick(sc.objects.size());
-    const geometry::Mesh &m = sc.mesh_of(obj);
+    const geometry::Mesh& m = sc.mesh_of(obj);
     const std::size_t tri = pick(m.triangle_count());
     double a = unit(rng), b = unit(rng);
     if (a + b > 1.0) {
@@ -143,7 +143,7 @@ TEST(EmbreeScene, QuadHitsMatchTheAnalyticAnswer) {
     const struct {
         double x, y;
     } points[] = {{0.5, -0.25}, {-0.5, 0.25}, {0.9, -0.9}, {-0.9, 0.9}, {0.1, 0.05}};
-    for (const auto &p : points) {
+    for (const auto& p : points) {
         const Vec3 o(p.x, p.y, 2.0);
         auto hit = es->intersect(o, Vec3(0.0, 0.0, -4.0), 0.0, 10.0);
         ASSERT_TRUE(hit.has_value());
@@ -214,7 +214,7 @@ TEST(EmbreeScene, RandomRaysMatchDoubleBruteForce) {
         EXPECT_LT(glm::length(hit->point - (o + strict->t * d)),
                   1e-9 * (1.0 + glm::length(o)));
         // Normals against an independent evaluation from the mesh.
-        const geometry::Mesh &m = sc.mesh_of(strict->object);
+        const geometry::Mesh& m = sc.mesh_of(strict->object);
         const Vec3 ng = m.triangle(strict->triangle).unit_normal();
         EXPECT_LT(glm::length(hit->geometric_normal - ng), 1e-12);
         const Vec3 ns = glm::normalize((1 - strict->u - strict->v) *
@@ -363,9 +363,9 @@ TEST(EmbreeScene, ConcurrentQueriesMatchSerial) {
             }
         });
     }
-    for (auto &t : threads)
+    for (auto& t : threads)
         t.join();
-    for (const auto &r : results)
+    for (const auto& r : results)
         EXPECT_EQ(r, serial);
 }
 

@@ -153,7 +153,7 @@ void check_modes_agree(const testing::TestScene& s, const char* label) {
     lts.photons_per_pass = 100'000;
     auto l = render_irradiance_maps(s.scene, plain, &lt, lts);
     ASSERT_TRUE(b && e && l);
-    const FilmResult &fb = b->films[0], &fe = e->films[0], &fl = l->films[0];
+    const FilmResult& fb = b->films[0], &fe = e->films[0], &fl = l->films[0];
     std::printf("[%s] bounded: %.2f tuples solved per lookup; lighttrace: %llu of %llu "
                 "photons landed\n",
                 label,

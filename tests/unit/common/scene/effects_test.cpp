@@ -12,18 +12,18 @@ namespace {
 
 using testing::k_test_meshes;
 
-constexpr const char *k_receiver =
+constexpr const char* k_receiver =
     R"({"quad": {"origin": [-3, -2, -3], "edge_u": [0, 0, 6], "edge_v": [6, 0, 0]},
         "material": "floor", "receiver": true})";
 
 // A quad object with the given corner and edges (normal = normalize(edge_u x edge_v)).
-std::string quad(const std::string &origin, const std::string &eu, const std::string &ev,
-                 const std::string &material, const std::string &extra = "") {
+std::string quad(const std::string& origin, const std::string& eu, const std::string& ev,
+                 const std::string& material, const std::string& extra = "") {
     return R"({"quad": {"origin": )" + origin + R"(, "edge_u": )" + eu +
            R"(, "edge_v": )" + ev + R"(}, "material": ")" + material + "\"" + extra + "}";
 }
 
-Result<Scene> scene_of(const std::string &objects) {
+Result<Scene> scene_of(const std::string& objects) {
     return parse_scene(
         R"({"format": "caustics-scene/1",
             "lights": [{"type": "point", "position": [0.5, 0.5, 0.5],
@@ -37,7 +37,7 @@ Result<Scene> scene_of(const std::string &objects) {
         k_test_meshes, "effects.json");
 }
 
-std::vector<Chain> chains_of(const std::string &objects) {
+std::vector<Chain> chains_of(const std::string& objects) {
     auto scene = scene_of(objects);
     EXPECT_TRUE(scene) << (scene ? "" : scene.error().message);
     if (!scene)
@@ -66,7 +66,7 @@ TEST(Effects, MirrorOnlyGivesR) {
 }
 
 TEST(Effects, ClosedGlassGivesTAndTT) {
-    for (const char *mesh : {"ball80.obj", "slab.obj"}) {
+    for (const char* mesh : {"ball80.obj", "slab.obj"}) {
         EXPECT_EQ(chains_of(std::string(R"({"mesh": ")") + mesh +
                             R"(", "material": "glass"}, )" + k_receiver),
                   (std::vector<Chain>{Chain::T, Chain::TT}))
@@ -114,7 +114,7 @@ TEST(Effects, MirrorsBackToBackGiveROnly) {
     ASSERT_TRUE(scene) << scene.error().message;
     EXPECT_EQ(scene->effects.chains, (std::vector<Chain>{Chain::R}));
     bool noted = false;
-    for (const std::string &n : scene->effects.notes)
+    for (const std::string& n : scene->effects.notes)
         noted = noted || n.find("cannot see each other") != std::string::npos;
     EXPECT_TRUE(noted);
     // Two-sided mirrors in the same place do see each other.
@@ -135,7 +135,7 @@ TEST(Effects, MirrorMeshesWithTransforms) {
     // plane_low-like sheets: the square mesh, one flipped to face the other.
     testing::TempDir dir;
     dir.write("sq.obj", testing::k_square_obj);  // z = 0, normal +z
-    auto run = [&](const std::string &second_transform) {
+    auto run = [&](const std::string& second_transform) {
         auto scene = parse_scene(
             R"({"format": "caustics-scene/1",
                 "lights": [{"type": "point", "position": [0.5, 0.5, 0.5],
@@ -167,13 +167,13 @@ TEST(Effects, MirrorAndGlassThatSeeEachOther) {
 }
 
 TEST(Effects, IsClosed) {
-    for (const char *file : {"ball80.obj", "ball320.obj", "stdsphere.obj"}) {
+    for (const char* file : {"ball80.obj", "ball320.obj", "stdsphere.obj"}) {
         auto mesh = load_obj(k_test_meshes / file);
         ASSERT_TRUE(mesh) << mesh.error().message;
         EXPECT_TRUE(is_closed(*mesh)) << file;
     }
     // slab.obj is two wavy sheets with open sides (138 boundary edges), not closed.
-    for (const char *file : {"plane.obj", "pool4k.obj", "slab.obj", "bunny200.obj"}) {
+    for (const char* file : {"plane.obj", "pool4k.obj", "slab.obj", "bunny200.obj"}) {
         auto mesh = load_obj(k_test_meshes / file);
         ASSERT_TRUE(mesh) << mesh.error().message;
         EXPECT_FALSE(is_closed(*mesh)) << file;

@@ -13,7 +13,7 @@
 namespace caustics::geometry {
 namespace {
 
-void expect_near(const Vec3 &a, const Vec3 &b, Real tol = 1e-12) {
+void expect_near(const Vec3& a, const Vec3& b, Real tol = 1e-12) {
     EXPECT_NEAR(glm::length(a - b), 0.0, tol)
         << "(" << a.x << " " << a.y << " " << a.z << ") vs (" << b.x << " " << b.y << " "
         << b.z << ")";

@@ -70,7 +70,7 @@ TEST(MeshHash, GeometryChangesChangeTheHash) {
 TEST(MeshHash, TransformInSceneChangesHash) {
     testing::TempDir dir;
     dir.write("sq.obj", k_square_obj);
-    auto scene_with = [&](const std::string &transform) {
+    auto scene_with = [&](const std::string& transform) {
         return parse_scene(
             R"({"format": "caustics-scene/1",
                 "lights": [{"type": "point", "position": [0, 0, 3],
@@ -107,7 +107,7 @@ TEST(MeshHash, HexRoundTrip) {
     ASSERT_TRUE(parsed);
     EXPECT_EQ(*parsed, h);
     std::string upper = h.to_hex();
-    for (char &ch : upper)
+    for (char& ch : upper)
         ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
     EXPECT_EQ(MeshHash::from_hex(upper), h);
     EXPECT_FALSE(MeshHash::from_hex("abc"));

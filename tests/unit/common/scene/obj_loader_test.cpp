@@ -20,7 +20,7 @@ std::string error_of(std::string_view text, std::string_view name = "bad.obj") {
 }
 
 TEST(ObjLoader, ParsesAllCornerForms) {
-    const char *text = "# comment\nmtllib x.mtl\no thing\ng group\ns 1\nusemtl m\n"
+    const char* text = "# comment\nmtllib x.mtl\no thing\ng group\ns 1\nusemtl m\n"
                        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n"
                        "f 1 2 3\nf 1/1 2/2 3/3\nf 1//1 2//1 3//1\nf 1/1/1 2/2/1 3/3/1\n"
                        "f -3/-3/-1 -2/-2/-1 -1/-1/-1\n";
@@ -169,7 +169,7 @@ TEST(ObjLoader, MissingFileNamesPath) {
 }
 
 struct SharedMeshCase {
-    const char *file;
+    const char* file;
     std::size_t triangles;
 };
 
@@ -201,7 +201,7 @@ INSTANTIATE_TEST_SUITE_P(All, SharedMeshes,
                                            SharedMeshCase{"stdsphere.obj", 1520},
                                            SharedMeshCase{"pool4k.obj", 4000},
                                            SharedMeshCase{"bunny200.obj", 197}),
-                         [](const auto &test_info) {
+                         [](const auto& test_info) {
                              std::string name = test_info.param.file;
                              return name.substr(0, name.find('.'));
                          });

@@ -16,21 +16,21 @@ using testing::k_test_meshes;
 using testing::k_square_obj;
 using testing::TempDir;
 
-constexpr const char *k_materials =
+constexpr const char* k_materials =
     R"({"gold": {"type": "conductor", "eta": [0.143, 0.375, 1.442],
                  "k": [3.982, 2.385, 1.603]},
         "glass": {"type": "dielectric", "ior": 1.5},
         "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}})";
-constexpr const char *k_lights =
+constexpr const char* k_lights =
     R"([{"type": "point", "position": [3, 1, 4], "intensity": [50, 50, 50]}])";
-constexpr const char *k_floor =
+constexpr const char* k_floor =
     R"({"quad": {"origin": [-3, 0, -3], "edge_u": [6, 0, 0], "edge_v": [0, 0, 6]},
         "material": "floor", "receiver": true})";
 
 // Returns a scene text with the given objects array body and optional extra sections.
-std::string scene_text(const std::string &objects, const std::string &extra = "",
-                       const std::string &lights = k_lights,
-                       const std::string &materials = k_materials) {
+std::string scene_text(const std::string& objects, const std::string& extra = "",
+                       const std::string& lights = k_lights,
+                       const std::string& materials = k_materials) {
     return R"({"format": "caustics-scene/1", "lights": )" + lights +
            R"(, "materials": )" + materials + R"(, "objects": [)" + objects + "]" +
            extra + "}";
@@ -40,16 +40,16 @@ class SceneJson : public ::testing::Test {
 protected:
     // Parses `text` as scene.json in the temp dir; returns the error message (the test
     // fails if parsing succeeds).
-    std::string error_of(const std::string &text) {
+    std::string error_of(const std::string& text) {
         auto scene = parse_scene(text, m_dir.path(), "scene.json");
         EXPECT_FALSE(scene.has_value()) << "expected an error";
         return scene ? std::string() : scene.error().message;
     }
-    Result<Scene> parse(const std::string &text) {
+    Result<Scene> parse(const std::string& text) {
         return parse_scene(text, m_dir.path(), "scene.json");
     }
-    std::string square_object(const std::string &material = "gold",
-                              const std::string &extra = "") {
+    std::string square_object(const std::string& material = "gold",
+                              const std::string& extra = "") {
         m_dir.write("meshes/square.obj", k_square_obj);
         return R"({"mesh": "meshes/square.obj", "material": ")" + material + "\"" +
                extra + "}";
@@ -261,7 +261,7 @@ TEST_F(SceneJson, DegenerateTrianglesAreCountedWithOneWarning) {
     EXPECT_EQ(scene->mesh_of(0).triangle_count(), 3u);  // kept: ids are stable
     EXPECT_EQ(scene->mesh_of(0).degenerate, (std::vector<std::uint8_t>{0, 1, 1}));
     int degenerate_warnings = 0;
-    for (const std::string &w : scene->warnings)
+    for (const std::string& w : scene->warnings)
         if (w.find("degenerate") != std::string::npos) {
             ++degenerate_warnings;
             EXPECT_CONTAINS(w, "scene.json: objects[0].mesh: ");
@@ -277,7 +277,7 @@ TEST_F(SceneJson, MissingNormalsWarning) {
     ASSERT_TRUE(scene) << scene.error().message;
     EXPECT_EQ(scene->counters.faces_without_normals, 2u);
     bool found = false;
-    for (const std::string &w : scene->warnings)
+    for (const std::string& w : scene->warnings)
         found = found || w.find("flat.obj: 2 faces have no normals") != std::string::npos;
     EXPECT_TRUE(found);
     EXPECT_EQ(scene->mesh_of(0).normal(1, 2), Vec3(0, 0, 1));
@@ -303,7 +303,7 @@ TEST_F(SceneJson, NoLights) {
 }
 
 TEST_F(SceneJson, BadIor) {
-    for (const char *ior : {"0", "-1.5"}) {
+    for (const char* ior : {"0", "-1.5"}) {
         const std::string m = error_of(
             scene_text(k_floor, "", k_lights,
                        std::string(R"({"floor": {"type": "diffuse", "albedo": [1, 1, 1]},
@@ -396,7 +396,7 @@ TEST_F(SceneJson, ExplicitEffectsValidation) {
     ASSERT_TRUE(scene) << scene.error().message;
     EXPECT_EQ(scene->effects.chains, (std::vector<Chain>{Chain::R, Chain::TT}));
     bool warned = false;
-    for (const std::string &w : scene->warnings)
+    for (const std::string& w : scene->warnings)
         warned =
             warned || w.find("caustics.effects: chain R is listed") != std::string::npos;
     EXPECT_TRUE(warned);
@@ -410,7 +410,7 @@ TEST_F(SceneJson, TransformIsAppliedToMeshAndQuad) {
               "material": "floor", "receiver": true,
               "transform": {"matrix": [1,0,0,5, 0,1,0,0, 0,0,1,0, 0,0,0,1]}})"));
     ASSERT_TRUE(scene) << scene.error().message;
-    const geometry::Mesh &mesh = scene->mesh_of(0);
+    const geometry::Mesh& mesh = scene->mesh_of(0);
     // (1,0,0) -> scale (2,0,0) -> rotate (0,2,0) -> translate (10,2,0).
     EXPECT_NEAR(glm::length(mesh.positions[1] - Vec3(10, 2, 0)), 0.0, 1e-12);
     EXPECT_NEAR(glm::length(mesh.normal(0, 0) - Vec3(0, 0, 1)), 0.0, 1e-12);

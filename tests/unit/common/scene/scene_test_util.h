@@ -29,12 +29,12 @@ public:
         std::filesystem::remove_all(m_path, ec);
     }
     TempDir(const TempDir &) = delete;
-    TempDir &operator=(const TempDir &) = delete;
+    TempDir& operator=(const TempDir &) = delete;
 
-    const std::filesystem::path &path() const { return m_path; }
+    const std::filesystem::path& path() const { return m_path; }
 
     // Writes `text` to path()/name (creating folders) and returns the full path.
-    std::filesystem::path write(const std::string &name, std::string_view text) const {
+    std::filesystem::path write(const std::string& name, std::string_view text) const {
         const std::filesystem::path p = m_path / name;
         std::filesystem::create_directories(p.parent_path());
         std::ofstream out(p, std::ios::binary);
