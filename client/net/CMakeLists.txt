@@ -8,10 +8,11 @@ add_library(caustics_net STATIC
   proto_convert.cpp
   cache_client.cpp
   cache_stream.cpp
+  grpc_channel.cpp
   table_fetch.cpp)
 target_link_libraries(caustics_net
   PUBLIC caustics_common
-  PRIVATE caustics_proto gRPC::grpc++ caustics_warnings)
+  PRIVATE caustics_proto gRPC::grpc++ absl::base caustics_warnings)
 
 add_library(caustics_net_embedded STATIC embedded.cpp)
 target_link_libraries(caustics_net_embedded

@@ -5,6 +5,7 @@
 
 #include "caustics/v1/cache_service.grpc.pb.h"
 #include "client/net/client_impl.h"
+#include "client/net/grpc_channel.h"
 #include "client/net/proto_convert.h"
 #include "common/table/table_io.h"
 
@@ -111,8 +112,7 @@ std::unique_ptr<AdminClient> AdminClient::connect(const std::string& target,
                                                   ClientOptions options) {
     grpc::ChannelArguments args;
     args.SetMaxReceiveMessageSize(256 << 20);
-    auto channel =
-        grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+    auto channel = insecure_channel(target, args);
     return std::make_unique<AdminClient>(std::move(channel), target, std::move(options));
 }
 

@@ -9,6 +9,7 @@
 
 #include "caustics/v1/cache_service.grpc.pb.h"
 #include "client/net/client_impl.h"
+#include "client/net/grpc_channel.h"
 #include "client/net/proto_convert.h"
 
 namespace caustics::net {
@@ -28,8 +29,7 @@ std::unique_ptr<CacheClient> CacheClient::connect(const std::string& target,
     // One connection per client (workers and the load test's clients do not share one).
     args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
     args.SetMaxReceiveMessageSize(8 << 20);
-    auto channel =
-        grpc::CreateCustomChannel(target, grpc::InsecureChannelCredentials(), args);
+    auto channel = insecure_channel(target, args);
     return std::make_unique<CacheClient>(std::move(channel), target, std::move(options));
 }
 

@@ -27,6 +27,10 @@ namespace caustics::net {
 
 struct ClientOptions {
     std::chrono::milliseconds connect_timeout{5'000};  // wait_connected()
+    // How long wait_connected() keeps waiting for gRPC's reconnect attempts after a failed
+    // connection attempt (within connect_timeout): one failed attempt is not a dead server
+    // (a server still starting, or a spurious connect error: client/net/grpc_channel.h).
+    std::chrono::milliseconds connect_retry{1'000};
     std::chrono::milliseconds call_timeout{30'000};    // each unary call attempt
     std::chrono::milliseconds stream_timeout{300'000}; // each StreamTable attempt
     std::chrono::milliseconds watch_timeout{3'600'000};  // each WatchJob attempt

@@ -3,6 +3,7 @@
 // cache_client.cpp and cache_stream.cpp (internal to client/net).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -31,9 +32,11 @@ struct CacheClient::Impl {
         return "server " + m_target + ": " + what + ": ";
     }
 
-    // Returns success when the channel reaches READY within connect_timeout. Fails fast
-    // (io_error) when a connection attempt fails (refused, unreachable, bad address) and
-    // after the timeout otherwise; either way the server is marked failed.
+    // Returns success when the channel reaches READY within connect_timeout. After a
+    // failed connection attempt (refused, unreachable, bad address) it waits at most
+    // connect_retry more for gRPC's reconnect attempts (grpc_channel.h: every 100 ms at
+    // first), so a dead server fails fast but one failed attempt is survived. Either
+    // failure marks the server failed.
     Result<void> wait_connected() {
         if (m_failed.load())
             return fail(ErrorCode::io_error,
@@ -41,15 +44,21 @@ struct CacheClient::Impl {
         if (m_in_process)
             return {};
         const auto deadline = std::chrono::system_clock::now() + m_options.connect_timeout;
+        auto give_up = deadline;
         grpc_connectivity_state state = m_channel->GetState(true);
         std::string why;
         while (state != GRPC_CHANNEL_READY) {
-            if (state == GRPC_CHANNEL_TRANSIENT_FAILURE || state == GRPC_CHANNEL_SHUTDOWN) {
-                why = ": the connection failed (nothing listening there, or unreachable)";
-                break;
-            }
-            if (!m_channel->WaitForStateChange(state, deadline)) {
-                why = " within " + std::to_string(m_options.connect_timeout.count()) + " ms";
+            // pick_first keeps TRANSIENT_FAILURE (sticky) while it retries: no state
+            // change until READY, so the retry window is a time, not a count.
+            if (state == GRPC_CHANNEL_TRANSIENT_FAILURE && give_up == deadline)
+                give_up = std::min(deadline, std::chrono::system_clock::now() +
+                                                 m_options.connect_retry);
+            if (state == GRPC_CHANNEL_SHUTDOWN ||
+                !m_channel->WaitForStateChange(state, give_up)) {
+                why = state == GRPC_CHANNEL_TRANSIENT_FAILURE || state == GRPC_CHANNEL_SHUTDOWN
+                          ? ": the connection failed (nothing listening there, or unreachable)"
+                          : " within " + std::to_string(m_options.connect_timeout.count()) +
+                                " ms";
                 break;
             }
             state = m_channel->GetState(true);
@@ -147,7 +156,7 @@ struct CacheClient::Impl {
             std::this_thread::sleep_for(backoff);
             backoff *= 2;
             // Give a dropped connection the chance to come back before the next attempt
-            // (its reconnect backoff starts at 1 s); a dead server fails the attempt.
+            // (its reconnect backoff: grpc_channel.h); a dead server fails the attempt.
             if (!m_in_process)
                 m_channel->WaitForConnected(std::chrono::system_clock::now() +
                                             m_options.connect_timeout);

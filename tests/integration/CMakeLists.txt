@@ -18,8 +18,8 @@ add_executable(server_integration_test
   server_load_test.cpp
   server_progress_test.cpp
   server_restart_test.cpp)
-target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_warnings
-  GTest::gtest_main)
+target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_net
+  caustics_warnings GTest::gtest_main)
 target_compile_definitions(server_integration_test PRIVATE
   CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}"
   CAUSTICS_SERVER_BINARY="$<TARGET_FILE:caustics-server>")
@@ -46,10 +46,11 @@ set_tests_properties(cache_cli PROPERTIES LABELS integration TIMEOUT 600)
 # missing meshes only, resume after a dropped connection, failures, embedded mode.
 add_executable(worker_integration_test
   worker_cache_test.cpp
+  worker_connect_test.cpp
   worker_drop_proxy.cpp
   worker_test_env.cpp)
 target_link_libraries(worker_integration_test PRIVATE caustics_net_embedded caustics_warnings
-  GTest::gtest_main)
+  gRPC::grpc++ GTest::gtest_main)
 target_compile_definitions(worker_integration_test PRIVATE
   CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}")
 gtest_discover_tests(worker_integration_test DISCOVERY_TIMEOUT 60

@@ -9,6 +9,7 @@
 
 #include <grpcpp/generic/generic_stub.h>
 
+#include "client/net/grpc_channel.h"
 #include "common/scene/mesh_hash.h"
 #include "server/service/convert.h"
 #include "tests/integration/server_harness.h"
@@ -235,8 +236,8 @@ TEST_F(ServerErrors, UnknownKeys) {
 // The grpc.health.v1 and reflection services answer (called generically: their protos
 // are not installed as headers on Debian 12).
 TEST_F(ServerErrors, HealthAndReflectionAreOn) {
-    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(m_server.port()),
-                                       grpc::InsecureChannelCredentials());
+    auto channel = net::insecure_channel("127.0.0.1:" + std::to_string(m_server.port()),
+                                         grpc::ChannelArguments());
     grpc::GenericStub generic(channel);
     // HealthCheckRequest{service = ""} is the empty message.
     grpc::ByteBuffer request_buffer;

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "client/net/grpc_channel.h"
 #include "common/bounds/table_compute.h"
 #include "common/bounds/table_key.h"
 #include "common/scene/mesh_hash.h"
@@ -84,8 +85,8 @@ std::unique_ptr<Stub> connect(int port) {
     grpc::ChannelArguments args;
     static std::atomic<int> channel_id{0};
     args.SetInt("caustics.test_channel", channel_id++);
-    return v1::CacheService::NewStub(grpc::CreateCustomChannel(
-        "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials(), args));
+    return v1::CacheService::NewStub(
+        net::insecure_channel("127.0.0.1:" + std::to_string(port), args));
 }
 
 InProcessServer::InProcessServer(const std::filesystem::path& db,

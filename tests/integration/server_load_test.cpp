@@ -17,6 +17,30 @@ namespace {
 
 using scene::Chain;
 
+// 32 first connections at once in a fresh process (each ctest test is one), as 32 workers
+// starting together: every call succeeds. This is the condition under which gRPC 1.51 read
+// a clobbered errno after connect() (see client/net/grpc_channel.h).
+TEST(ServerLoad, ThirtyTwoFirstConnectionsAtOnce) {
+    TempDir dir;
+    InProcessServer server(dir.path() / "cache.db");
+    constexpr int k_clients = 32;
+    std::vector<grpc::Status> status(k_clients);
+    std::barrier start(k_clients);
+    std::vector<std::thread> clients;
+    for (int c = 0; c < k_clients; ++c)
+        clients.emplace_back([&, c] {
+            auto stub = server.stub();
+            start.arrive_and_wait();
+            v1::GetStatsResponse resp;
+            auto ctx = context();
+            status[c] = stub->GetStats(ctx.get(), v1::GetStatsRequest(), &resp);
+        });
+    for (auto& t : clients)
+        t.join();
+    for (int c = 0; c < k_clients; ++c)
+        EXPECT_TRUE(status[c].ok()) << c << ": " << status[c].error_message();
+}
+
 TEST(ServerLoad, ThirtyTwoClientsFetchOneTable) {
     TempDir dir;
     InProcessServer server(dir.path() / "cache.db");
