@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/scene/coordinate_limit.h"
 #include "common/scene/obj_loader.h"
 #include "common/scene/scene.h"
 
@@ -398,6 +399,8 @@ private:
             PointLight light;
             CAUSTICS_TRY_ASSIGN(const Json *pos, require(l, p, "position"));
             CAUSTICS_TRY_ASSIGN(light.position, vec3(*pos, join(p, "position")));
+            if (!within_coordinate_limit(light.position))
+                return error(join(p, "position"), coordinate_limit_message());
             CAUSTICS_TRY_ASSIGN(const Json *intensity, require(l, p, "intensity"));
             CAUSTICS_TRY_ASSIGN(
                 light.intensity,
@@ -701,6 +704,11 @@ private:
             CAUSTICS_TRY_ASSIGN(
                 mesh, load_mesh(obj.mesh_source, join(p, "mesh"), obj.mesh_path));
             geometry::apply_transform(mesh, obj.transform);
+            for (std::size_t v = 0; v < mesh.positions.size(); ++v)
+                if (!within_coordinate_limit(mesh.positions[v]))
+                    return error(join(p, "mesh"), "vertex " + std::to_string(v + 1) +
+                                                      " (after the transform) is " +
+                                                      coordinate_limit_message());
             for (const std::string &w : mesh_warnings(mesh))
                 warn(join(p, "mesh"), w);
         } else {
@@ -718,6 +726,10 @@ private:
             q.origin = obj.transform.apply_point(q.origin);
             q.edge_u = obj.transform.apply_vector(q.edge_u);
             q.edge_v = obj.transform.apply_vector(q.edge_v);
+            if (!within_coordinate_limit(q.origin) || !within_coordinate_limit(q.edge_u) ||
+                !within_coordinate_limit(q.edge_v))
+                return error(qp, "origin or edge (after the transform) is " +
+                                     coordinate_limit_message());
             if (q.is_degenerate())
                 return error(qp, "zero-area quad (edge_u x edge_v is zero or nearly so)");
             obj.quad = q;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/scene/coordinate_limit.h"
 #include "common/scene/mesh_hash.h"
 
 namespace caustics::jobs {
@@ -63,6 +64,11 @@ Result<geometry::Mesh> decode_canonical_mesh(std::span<const std::uint8_t> bytes
                 return fail(ErrorCode::invalid_argument,
                             "mesh: triangle " + std::to_string(t) + " corner " +
                                 std::to_string(c) + ": position is not finite");
+            if (!scene::within_coordinate_limit(v))
+                return fail(ErrorCode::invalid_argument,
+                            "mesh: triangle " + std::to_string(t) + " corner " +
+                                std::to_string(c) + ": position " +
+                                scene::coordinate_limit_message());
             tri[static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(mesh.positions.size());
             mesh.positions.push_back(v);
         }

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/bounds/table_compute.h"
+#include "common/scene/coordinate_limit.h"
 
 namespace caustics::jobs {
 namespace {
@@ -24,6 +25,15 @@ tl::unexpected<Error> bad(const std::string& field, const std::string& what) {
 Result<void> check_vec(const Vec3& v, const std::string& field) {
     if (!finite(v))
         return bad(field, "not finite");
+    return {};
+}
+
+// Positions and edges: finite and within the scene coordinate limit (one rule with the
+// scene parser: common/scene/coordinate_limit.h).
+Result<void> check_point(const Vec3& v, const std::string& field) {
+    CAUSTICS_TRY(check_vec(v, field));
+    if (!scene::within_coordinate_limit(v))
+        return bad(field, scene::coordinate_limit_message());
     return {};
 }
 
@@ -105,12 +115,12 @@ Result<void> validate_slice(const SliceSpec& s) {
                                 ": two-bounce chains are not computed yet (R and T only)");
     if (s.light_index > k_max_slice_index)
         return bad("light_index", "above " + std::to_string(k_max_slice_index));
-    CAUSTICS_TRY(check_vec(s.light_position, "light_position"));
+    CAUSTICS_TRY(check_point(s.light_position, "light_position"));
     if (s.receiver.index > k_max_slice_index)
         return bad("receiver.receiver_index", "above " + std::to_string(k_max_slice_index));
-    CAUSTICS_TRY(check_vec(s.receiver.quad.origin, "receiver.origin"));
-    CAUSTICS_TRY(check_vec(s.receiver.quad.edge_u, "receiver.edge_u"));
-    CAUSTICS_TRY(check_vec(s.receiver.quad.edge_v, "receiver.edge_v"));
+    CAUSTICS_TRY(check_point(s.receiver.quad.origin, "receiver.origin"));
+    CAUSTICS_TRY(check_point(s.receiver.quad.edge_u, "receiver.edge_u"));
+    CAUSTICS_TRY(check_point(s.receiver.quad.edge_v, "receiver.edge_v"));
     if (s.receiver.quad.is_degenerate())
         return bad("receiver", "zero-area quad (edge_u x edge_v vanishes)");
     if (s.objects.empty())

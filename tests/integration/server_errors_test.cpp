@@ -76,6 +76,13 @@ TEST_F(ServerErrors, BadSpecsAreInvalidArgument) {
     };
     const double nan = std::numeric_limits<double>::quiet_NaN();
     add("NaN light", [&](auto& s) { s.mutable_light_position()->set_x(nan); });
+    // Finite but huge: overflowed the bounder, whose check stopped the server (issue 14,
+    // server_fuzz_test); one limit with the scene parser (coordinate_limit.h).
+    add("light at 1e300", [&](auto& s) { s.mutable_light_position()->set_x(1e300); });
+    add("receiver at -1e10", [&](auto& s) { s.mutable_receiver()->mutable_origin()->set_z(-1e10); });
+    add("huge receiver edge", [&](auto& s) {
+        s.mutable_receiver()->mutable_edge_u()->set_x(std::numeric_limits<double>::max());
+    });
     add("inf receiver", [&](auto& s) {
         s.mutable_receiver()->mutable_edge_u()->set_y(std::numeric_limits<double>::infinity());
     });
@@ -170,6 +177,13 @@ TEST_F(ServerErrors, BadUploads) {
     st = upload_mesh(*m_stub, bad);
     EXPECT_EQ(st.error_code(), StatusCode::INVALID_ARGUMENT);
     EXPECT_NE(st.error_message().find("not finite"), std::string::npos) << st.error_message();
+    // Finite coordinates beyond the scene coordinate limit, with a correct hash.
+    geometry::Mesh far = mesh;
+    far.positions[0].x = 1e300;
+    st = upload_mesh(*m_stub, far);
+    EXPECT_EQ(st.error_code(), StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(st.error_message().find("beyond the coordinate limit"), std::string::npos)
+        << st.error_message();
     // Non-unit normals.
     geometry::Mesh skew = mesh;
     skew.corner_normals[0][0] = Vec3(0.0, 0.0, 2.0);

@@ -203,6 +203,28 @@ TEST_F(SceneJson, NonFiniteNumbers) {
         << m;
 }
 
+// Finite but huge coordinates overflow the bounder (a light at 1e300 aborted on a check,
+// issue 14): refused with the field, one limit shared with the server's spec checks.
+TEST_F(SceneJson, CoordinatesBeyondTheLimit) {
+    std::string m = error_of(scene_text(
+        k_floor, "", R"([{"type": "point", "position": [1e300, 1, 0], "intensity": [1,1,1]}])"));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].position: beyond the coordinate limit");
+    m = error_of(scene_text(
+        R"({"quad": {"origin": [-3, 0, -2e9], "edge_u": [6, 0, 0], "edge_v": [0, 0, 6]},
+            "material": "floor", "receiver": true})"));
+    EXPECT_CONTAINS(m, "scene.json: objects[0].quad: origin or edge (after the transform) is "
+                       "beyond the coordinate limit");
+    m = error_of(scene_text(square_object("gold", R"(, "transform": {"scale": 1e12})") +
+                            ", " + k_floor));
+    EXPECT_CONTAINS(m, "scene.json: objects[0].mesh: vertex 2 (after the transform) is beyond "
+                       "the coordinate limit");
+    // At the limit is fine.
+    EXPECT_TRUE(parse(scene_text(
+                    k_floor, "",
+                    R"([{"type": "point", "position": [1e9, 1, 0], "intensity": [1,1,1]}])"))
+                    .has_value());
+}
+
 TEST_F(SceneJson, NanInMeshVertex) {
     m_dir.write("nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
     const std::string m =
