@@ -122,6 +122,11 @@ Result<table::Table> CacheClient::fetch_table(
                     on_band(next_band, band_count);
             }
             grpc::Status status = reader->Finish();
+            // Every band arrived: a status lost with the connection (server killed after
+            // the last band) is no reason to ask for bands past the end (OUT_OF_RANGE);
+            // the table's checksum below decides (issue 14 soak).
+            if (band_count > 0 && next_band == band_count)
+                return grpc::Status::OK;
             if (status.ok() && (band_count == 0 || next_band < band_count))
                 // The stream ended early without an error: resume from the next band.
                 return grpc::Status(grpc::StatusCode::UNAVAILABLE,

@@ -18,6 +18,10 @@
 #include "client/net/cache_client.h"
 #include "client/net/embedded.h"
 #include "client/net/grpc_channel.h"
+#include "client/net/table_fetch.h"
+#include "client/net/table_spec.h"
+#include "common/table/table_io.h"
+#include "tests/integration/worker_drop_proxy.h"
 #include "tests/integration/worker_test_env.h"
 
 namespace caustics::net {
@@ -102,6 +106,35 @@ TEST(WorkerConnect, ADeadServerStillFailsWithinTheRetryWindow) {
     EXPECT_NE(connected.error().message.find("the connection failed"), std::string::npos)
         << connected.error().message;
     EXPECT_TRUE(client->failed());
+}
+
+// Found by server_soak_test (a server killed between a table's last band and its
+// status): every band arrived, so the table is complete (table_io checks its checksum);
+// the client must not resume past the last band (OUT_OF_RANGE, the fetch failed).
+TEST(WorkerConnect, AllBandsWithoutTheStatusAreAWholeTable) {
+    testing::TempDir dir;
+    EmbeddedOptions eo;
+    eo.db_path = dir.path() / "cache.db";
+    eo.listen = "127.0.0.1:0";
+    eo.threads = 1;
+    auto server = EmbeddedService::start(eo);
+    ASSERT_TRUE(server.has_value()) << server.error().message;
+    const scene::Scene sc = testing::load_scene_text(testing::mirror_scene(64, 1, 1));
+    const SceneRequests requests = scene_requests(sc);
+    auto direct = CacheClient::connect("127.0.0.1:" + std::to_string((*server)->port()));
+    FetchOptions quiet;
+    quiet.progress = false;
+    auto tables = fetch_scene_tables(*direct, requests, quiet, nullptr);
+    ASSERT_TRUE(tables.has_value()) << tables.error().message;
+    // The first connection loses the call's trailers (its status), nothing else.
+    testing::DropProxy proxy((*server)->port(), testing::DropProxy::k_before_trailers);
+    auto client = CacheClient::connect("127.0.0.1:" + std::to_string(proxy.port()));
+    auto fetched = client->fetch_table(requests.tables[0].key);
+    EXPECT_TRUE(proxy.cut());
+    ASSERT_TRUE(fetched.has_value()) << fetched.error().message;
+    EXPECT_EQ(table::serialize(*fetched), table::serialize(tables->front()));
+    EXPECT_EQ(client->stats().stream_resumes, 0u);
+    EXPECT_FALSE(client->failed());
 }
 
 }  // namespace

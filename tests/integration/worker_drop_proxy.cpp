@@ -2,6 +2,7 @@
 #include "tests/integration/worker_drop_proxy.h"
 
 #include <algorithm>
+#include <vector>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -33,6 +34,46 @@ bool write_all(int fd, const char* data, std::size_t size) {
     }
     return true;
 }
+
+// Scans server -> client HTTP/2 bytes (after the 9-byte frame headers) for the first
+// trailers frame: HEADERS (type 1) with END_STREAM (flag 1) on a call's stream.
+class TrailerScanner {
+  public:
+    // Returns how many bytes of `data` precede the trailers frame's header, or `size`
+    // when it does not start in `data`.
+    std::size_t before_trailers(const char* data, std::size_t size) {
+        std::size_t i = 0;
+        while (i < size) {
+            if (m_skip > 0) {
+                const std::size_t take =
+                    static_cast<std::size_t>(std::min<std::uint64_t>(m_skip, size - i));
+                i += take;
+                m_skip -= take;
+                continue;
+            }
+            const std::size_t start = m_header.empty() ? i : 0;
+            while (i < size && m_header.size() < 9)
+                m_header.push_back(static_cast<unsigned char>(data[i++]));
+            if (m_header.size() < 9)
+                break;
+            const std::uint64_t length =
+                (std::uint64_t{m_header[0]} << 16) | (m_header[1] << 8) | m_header[2];
+            const std::uint32_t stream =
+                ((m_header[5] & 0x7fu) << 24) | (m_header[6] << 16) | (m_header[7] << 8) |
+                m_header[8];
+            const bool trailers = m_header[3] == 1 && (m_header[4] & 1) != 0 && stream != 0;
+            m_header.clear();
+            if (trailers)
+                return start;
+            m_skip = length;
+        }
+        return size;
+    }
+
+  private:
+    std::uint64_t m_skip = 0;              // payload bytes of the current frame left
+    std::vector<unsigned char> m_header;   // a frame header read so far
+};
 
 }  // namespace
 
@@ -81,6 +122,8 @@ void DropProxy::accept_loop() {
 
 void DropProxy::relay(int client, int server, bool cut_this_one) {
     std::uint64_t downstream = 0;  // server -> client bytes relayed
+    TrailerScanner scanner;
+    const bool at_trailers = m_cut_after == k_before_trailers;
     char buffer[16384];
     bool open = true;
     while (open && !m_stop.load()) {
@@ -98,6 +141,14 @@ void DropProxy::relay(int client, int server, bool cut_this_one) {
                 break;
             }
             std::size_t size = static_cast<std::size_t>(n);
+            if (side == 1 && cut_this_one && at_trailers) {
+                const std::size_t keep = scanner.before_trailers(buffer, size);
+                if (!write_all(to, buffer, keep) || keep < size) {
+                    m_cut.store(keep < size);
+                    open = false;
+                }
+                continue;
+            }
             if (side == 1 && cut_this_one) {
                 size = static_cast<std::size_t>(
                     std::min<std::uint64_t>(size, m_cut_after - downstream));

@@ -14,6 +14,11 @@ namespace caustics::testing {
 
 class DropProxy {
   public:
+    // `cut_after` value: cut the first connection just before the first HTTP/2 frame that
+    // ends a call from the server (HEADERS with END_STREAM: the trailers carrying the
+    // status), so the client gets every message of that call but never its status.
+    static constexpr std::uint64_t k_before_trailers = ~std::uint64_t{0};
+
     // Listens on 127.0.0.1 (ephemeral port) and relays to 127.0.0.1:upstream_port.
     // CHECK-fails when no socket can be bound.
     DropProxy(int upstream_port, std::uint64_t cut_after);
