@@ -9,8 +9,13 @@ set_tests_properties(bounds_cli PROPERTIES LABELS integration TIMEOUT 900)
 
 # caustics-server over loopback (real SQLite file in a temp dir, in-process server or the
 # binary as a child process), driven through the generated caustics.v1 stubs.
+add_library(caustics_server_harness STATIC server_harness.cpp)
+target_link_libraries(caustics_server_harness PUBLIC caustics_server_lib caustics_net
+  GTest::gtest PRIVATE caustics_warnings)
+target_compile_definitions(caustics_server_harness PRIVATE
+  CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}"
+  CAUSTICS_SERVER_BINARY="$<TARGET_FILE:caustics-server>")
 add_executable(server_integration_test
-  server_harness.cpp
   server_admin_test.cpp
   server_cache_test.cpp
   server_errors_test.cpp
@@ -18,7 +23,7 @@ add_executable(server_integration_test
   server_load_test.cpp
   server_progress_test.cpp
   server_restart_test.cpp)
-target_link_libraries(server_integration_test PRIVATE caustics_server_lib caustics_net
+target_link_libraries(server_integration_test PRIVATE caustics_server_harness
   caustics_warnings GTest::gtest_main)
 target_compile_definitions(server_integration_test PRIVATE
   CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}"
@@ -26,6 +31,23 @@ target_compile_definitions(server_integration_test PRIVATE
 add_dependencies(server_integration_test caustics-server)
 gtest_discover_tests(server_integration_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS integration TIMEOUT 600)
+# gRPC fuzz (issue 14): seeded adversarial calls on every RPC against the server binary,
+# then the server must still serve correctly and the DB verify (well under a minute).
+add_executable(server_fuzz_test server_fuzz_test.cpp server_fuzz_cases.cpp)
+target_link_libraries(server_fuzz_test PRIVATE caustics_server_harness caustics_warnings
+  GTest::gtest_main)
+add_dependencies(server_fuzz_test caustics-server)
+gtest_discover_tests(server_fuzz_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "integration;fuzz" TIMEOUT 300)
+# Soak (issue 14): 32 worker threads (the real client flow) against one server process
+# while tables are evicted and the server restarted (SIGTERM, SIGKILL); about 75 s
+# (CAUSTICS_SOAK_SECONDS, default 60).
+add_executable(server_soak_test server_soak_test.cpp)
+target_link_libraries(server_soak_test PRIVATE caustics_server_harness caustics_warnings
+  GTest::gtest_main)
+add_dependencies(server_soak_test caustics-server)
+gtest_discover_tests(server_soak_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "integration;soak" TIMEOUT 600)
 add_test(NAME server_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_cli_test.sh $<TARGET_FILE:caustics-server>)
 set_tests_properties(server_cli PROPERTIES LABELS integration TIMEOUT 120)

@@ -115,12 +115,13 @@ InProcessServer::~InProcessServer() {
 }
 
 ChildServer::ChildServer(const std::filesystem::path& dir, const std::filesystem::path& db,
-                         std::vector<std::string> extra_args) {
+                         std::vector<std::string> extra_args, int port) {
     static int instance = 0;
     const std::string tag = std::to_string(instance++);
     const std::filesystem::path port_file = dir / ("port." + tag);
     m_log = dir / ("server." + tag + ".log");
-    std::vector<std::string> args = {CAUSTICS_SERVER_BINARY, "--listen", "127.0.0.1:0",
+    std::vector<std::string> args = {CAUSTICS_SERVER_BINARY, "--listen",
+                                     "127.0.0.1:" + std::to_string(port),
                                      "--db", db.string(), "--port-file", port_file.string()};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     m_pid = fork();

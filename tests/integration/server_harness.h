@@ -78,11 +78,12 @@ class InProcessServer {
 };
 
 // The caustics-server binary (CAUSTICS_SERVER_BINARY) as a child process on
-// 127.0.0.1:0; its stderr goes to `log_path()`.
+// 127.0.0.1:`port` (0: an ephemeral one; a restart may pass the previous port()); its
+// stderr goes to `log_path()`.
 class ChildServer {
   public:
     ChildServer(const std::filesystem::path& dir, const std::filesystem::path& db,
-                std::vector<std::string> extra_args = {});
+                std::vector<std::string> extra_args = {}, int port = 0);
     // Kills it (SIGKILL) if it still runs.
     ~ChildServer();
     int port() const { return m_port; }
