@@ -37,8 +37,9 @@ add_executable(server_fuzz_test server_fuzz_test.cpp server_fuzz_cases.cpp)
 target_link_libraries(server_fuzz_test PRIVATE caustics_server_harness caustics_warnings
   GTest::gtest_main)
 add_dependencies(server_fuzz_test caustics-server)
-gtest_discover_tests(server_fuzz_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "integration;fuzz" TIMEOUT 300)
+# (add_test, not gtest_discover_tests: the latter splits a LABELS list into arguments.)
+add_test(NAME server_fuzz COMMAND server_fuzz_test)
+set_tests_properties(server_fuzz PROPERTIES LABELS "integration;fuzz" TIMEOUT 300)
 # Soak (issue 14): 32 worker threads (the real client flow) against one server process
 # while tables are evicted and the server restarted (SIGTERM, SIGKILL); about 75 s
 # (CAUSTICS_SOAK_SECONDS, default 60).
@@ -46,8 +47,8 @@ add_executable(server_soak_test server_soak_test.cpp)
 target_link_libraries(server_soak_test PRIVATE caustics_server_harness caustics_warnings
   GTest::gtest_main)
 add_dependencies(server_soak_test caustics-server)
-gtest_discover_tests(server_soak_test DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "integration;soak" TIMEOUT 600)
+add_test(NAME server_soak COMMAND server_soak_test)
+set_tests_properties(server_soak PROPERTIES LABELS "integration;soak" TIMEOUT 600)
 add_test(NAME server_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/server_cli_test.sh $<TARGET_FILE:caustics-server>)
 set_tests_properties(server_cli PROPERTIES LABELS integration TIMEOUT 120)
