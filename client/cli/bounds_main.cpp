@@ -29,7 +29,7 @@ Common options:
   --csv OUT.csv    write the table entries (chain,light,receiver,i,j,object,triangle,
                    object2,triangle2,bound); OUT.csv must not be the scene or a mesh
                    (exit 2), and its folder must be writable (checked before computing)
-  --threads N      worker threads (default: all cores)
+  --threads N      worker threads, 1 to 4096 (default: all cores)
   --stats          print node counts, timings and entry counts
 
 Options for scripting or debugging:

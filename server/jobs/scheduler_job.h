@@ -25,6 +25,7 @@ struct Scheduler::Job {
     TableKey key{};
     SliceSpec slice;
     std::shared_ptr<const scene::Scene> scene;  // null for recovered jobs until they run
+    bool owns_row = true;  // false: the store's job row was another process's (submit)
     JobPhase phase = JobPhase::queued;
     std::atomic<std::uint64_t> done{0};
     std::uint64_t total = 0;
@@ -33,6 +34,8 @@ struct Scheduler::Job {
     std::atomic<SchedulerClock::rep> next_progress_write{0};
     // The same for the next wake-up of the watchers (WatchJob) on a progress tick.
     std::atomic<SchedulerClock::rep> next_progress_notify{0};
+    // The same for the next heartbeat line (SchedulerOptions::heartbeat).
+    std::atomic<SchedulerClock::rep> next_heartbeat{0};
     std::string error;
     SchedulerClock::time_point started{};
     double final_ms = 0.0;  // elapsed when it ended

@@ -214,6 +214,9 @@ bad flag 2 "unknown option '--frobnicate'" scene.json --out bad.exr --frobnicate
 bad noout 2 '--out OUT.exr is required' scene.json
 bad notexr 2 'must name a .exr file' scene.json --out bad.png
 bad spp0 2 '--spp expects an integer' scene.json --out bad.exr --spp 0
+# --threads: one rule in caustics-render, caustics-bounds and caustics-server.
+bad threads0 2 "--threads expects an integer in \[1, 4096\], got '0'" scene.json \
+    --out bad.exr --threads 0
 bad mode 2 "--mode expects bounded, enumerate or lighttrace, got 'fast'" scene.json \
     --out bad.exr --mode fast
 bad tile_range 2 "--tile expects I/N with 0 <= I < N <= 999999999, got '3/3'" scene.json --out bad.exr \
@@ -227,6 +230,14 @@ bad gammamode 2 '--gamma-mode expected-samples needs --gamma' scene.json --out b
 bad folder 1 'folder nowhere does not exist' scene.json --out nowhere/bad.exr
 bad server 1 'require-server' scene.json --out bad.exr -q --server 127.0.0.1:1 \
     --require-server
+# --server is HOST:PORT (common/util/host_port.h): a malformed one is a usage error, not a
+# silent in-process fallback.
+bad server_bogus 2 "--server: 'bogus' is not HOST:PORT" scene.json --out bad.exr -q \
+    --server bogus
+bad server_port 2 "port 99999 is not in \[1, 65535\]" scene.json --out bad.exr -q \
+    --server 127.0.0.1:99999
+bad server_noport 2 "missing the :PORT" scene.json --out bad.exr -q --server localhost
+bad server_v6 2 "in brackets" scene.json --out bad.exr -q --server ::1:50051
 # A failed run keeps an existing output file as it was.
 cp bounded.exr keep.exr
 run clobber nothere.json --out keep.exr -q
