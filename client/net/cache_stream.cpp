@@ -102,7 +102,12 @@ Result<table::Table> stream_table(CacheClient::Impl& impl, const table::TableKey
                     on_band(assembly.next_band(), assembly.band_count());
             }
             grpc::Status status = reader->Finish();
-            if (status.ok() && !assembly.complete())
+            // Every band arrived: a status lost with the connection (server killed after
+            // the last band) is no reason to ask for bands past the end (OUT_OF_RANGE);
+            // the table's checksum below decides (issue 14 soak).
+            if (assembly.complete())
+                return grpc::Status::OK;
+            if (status.ok())
                 // The stream ended early without an error: resume from the next band.
                 return grpc::Status(grpc::StatusCode::UNAVAILABLE,
                                     "table stream ended after band " +

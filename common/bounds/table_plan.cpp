@@ -5,6 +5,7 @@
 #include <map>
 
 #include "common/bounds/table_key.h"
+#include "common/scene/coordinate_limit.h"
 
 namespace caustics::bounds {
 namespace {
@@ -20,6 +21,15 @@ tl::unexpected<Error> bad(const std::string& field, const std::string& what) {
 Result<void> check_vec(const Vec3& v, const std::string& field) {
     if (!finite(v))
         return bad(field, "not finite");
+    return {};
+}
+
+// Positions and edges: finite and within the scene coordinate limit (one rule with the
+// scene parser: common/scene/coordinate_limit.h).
+Result<void> check_point(const Vec3& v, const std::string& field) {
+    CAUSTICS_TRY(check_vec(v, field));
+    if (!scene::within_coordinate_limit(v))
+        return bad(field, scene::coordinate_limit_message());
     return {};
 }
 
@@ -146,12 +156,12 @@ Result<void> validate_plan(const TablePlan& p) {
                                 ": two-bounce chains are not computed yet (R and T only)");
     if (p.light_index > k_max_plan_index)
         return bad("light_index", "above " + std::to_string(k_max_plan_index));
-    CAUSTICS_TRY(check_vec(p.light_position, "light_position"));
+    CAUSTICS_TRY(check_point(p.light_position, "light_position"));
     if (p.receiver.index > k_max_plan_index)
         return bad("receiver.receiver_index", "above " + std::to_string(k_max_plan_index));
-    CAUSTICS_TRY(check_vec(p.receiver.quad.origin, "receiver.origin"));
-    CAUSTICS_TRY(check_vec(p.receiver.quad.edge_u, "receiver.edge_u"));
-    CAUSTICS_TRY(check_vec(p.receiver.quad.edge_v, "receiver.edge_v"));
+    CAUSTICS_TRY(check_point(p.receiver.quad.origin, "receiver.origin"));
+    CAUSTICS_TRY(check_point(p.receiver.quad.edge_u, "receiver.edge_u"));
+    CAUSTICS_TRY(check_point(p.receiver.quad.edge_v, "receiver.edge_v"));
     if (p.receiver.quad.is_degenerate())
         return bad("receiver", "zero-area quad (edge_u x edge_v vanishes)");
     if (p.objects.empty())

@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include "client/net/grpc_channel.h"
 #include "common/bounds/table_compute.h"
 #include "common/bounds/table_key.h"
 #include "client/net/table_spec.h"
@@ -89,8 +90,8 @@ std::unique_ptr<Stub> connect(int port) {
     grpc::ChannelArguments args;
     static std::atomic<int> channel_id{0};
     args.SetInt("caustics.test_channel", channel_id++);
-    return v1::CacheService::NewStub(grpc::CreateCustomChannel(
-        "127.0.0.1:" + std::to_string(port), grpc::InsecureChannelCredentials(), args));
+    return v1::CacheService::NewStub(
+        net::insecure_channel("127.0.0.1:" + std::to_string(port), args));
 }
 
 InProcessServer::InProcessServer(const std::filesystem::path& db,
@@ -119,12 +120,13 @@ InProcessServer::~InProcessServer() {
 }
 
 ChildServer::ChildServer(const std::filesystem::path& dir, const std::filesystem::path& db,
-                         std::vector<std::string> extra_args) {
+                         std::vector<std::string> extra_args, int port) {
     static int instance = 0;
     const std::string tag = std::to_string(instance++);
     const std::filesystem::path port_file = dir / ("port." + tag);
     m_log = dir / ("server." + tag + ".log");
-    std::vector<std::string> args = {CAUSTICS_SERVER_BINARY, "--listen", "127.0.0.1:0",
+    std::vector<std::string> args = {CAUSTICS_SERVER_BINARY, "--listen",
+                                     "127.0.0.1:" + std::to_string(port),
                                      "--db", db.string(), "--port-file", port_file.string()};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     m_pid = fork();
