@@ -25,6 +25,7 @@
 #include "client/net/cache_client.h"
 #include "client/net/table_fetch.h"
 #include "client/net/table_spec.h"
+#include "common/table/key_text.h"
 #include "common/table/table_io.h"
 #include "server/service/convert.h"
 #include "tests/integration/server_harness.h"
@@ -87,7 +88,7 @@ void worker(int id, const std::string& target, const std::deque<Expected>& table
             if (!same)
                 tally.problems.push_back("worker " + std::to_string(id) +
                                          ": a wrong table for key " +
-                                         net::key_hex(e.requests.tables[0].key));
+                                         table::key_to_hex(e.requests.tables[0].key));
         }
         // A pause between fetches keeps 32 workers from saturating a 2-core CI machine.
         std::this_thread::sleep_for(std::chrono::milliseconds(50 + rng() % 200));
