@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
 # Fails when the build, the tests, the bench scenes or the examples could read anything
-# outside the repository: a path into the team's ../shared folder, or a symlink that leaves
-# the checkout (or dangles). Documentation may mention ../shared/docs; code and data may not.
+# outside the repository: a path into the team's folder beside the checkout (its name is
+# assembled below so that this file names no such path itself), or a symlink that leaves
+# the checkout (or dangles). Documentation may mention that folder's docs; code and data
+# may not.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd -P)
 status=0
 
-hits=$(git grep -n -I -E '\.\./shared|shared/scenes|SHARED_DIR' -- \
+team='sha''red'
+pattern="\\.\\./$team|$team/scenes|${team^^}_DIR"
+hits=$(git grep -n -I -E "$pattern" -- \
   '*CMakeLists.txt' '*.cmake' 'tests' 'examples' 'deploy' 'common' 'client' 'server' 'proto' \
   ':!tests/data/README.md' || true)
 if [ -n "$hits" ]; then

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/render/caustic_estimator.h"
 
-#include "client/render/solve_recorder.h"
-
 #include <cmath>
 #include <optional>
 
 #include <glm/geometric.hpp>
+
+#include "client/render/solve_recorder.h"
 
 namespace caustics::render {
 

@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
         const std::string arg = argv[k];
         auto next = [&]() -> std::string {
             if (k + 1 >= argc) {
-                std::fprintf(stderr, "caustics-solve-throughput: %s needs a value\n", arg.c_str());
+                std::fprintf(stderr, "caustics-solve-throughput: %s needs a value\n",
+                             arg.c_str());
                 std::exit(2);
             }
             return argv[++k];
@@ -85,7 +86,8 @@ int main(int argc, char** argv) {
     }
     auto mesh = scene::load_obj(mesh_path);
     if (!mesh) {
-        std::fprintf(stderr, "caustics-solve-throughput: error: %s\n", mesh.error().message.c_str());
+        std::fprintf(stderr, "caustics-solve-throughput: error: %s\n",
+                     mesh.error().message.c_str());
         return 1;
     }
     const Vec3 light(3.0, 1.0, 4.0);
@@ -95,8 +97,10 @@ int main(int argc, char** argv) {
     std::vector<std::pair<std::size_t, Vec3>> targets;  // source triangle, x2
     for (std::size_t draws = 0; targets.size() < target_count; ++draws) {
         if (draws > 100 * target_count + 1000) {
-            std::fprintf(stderr, "caustics-solve-throughput: too few traced paths reach the floor "
-                                 "(%zu of %zu)\n", targets.size(), target_count);
+            std::fprintf(stderr,
+                         "caustics-solve-throughput: too few traced paths reach the floor "
+                         "(%zu of %zu)\n",
+                         targets.size(), target_count);
             return 1;
         }
         const auto k = static_cast<std::size_t>(
@@ -127,7 +131,8 @@ int main(int argc, char** argv) {
                 with_paths.emplace_back(k, x2);
             if (k == source)
                 for (const solve::SpecularPath& p : r.paths)
-                    found = found || (std::fabs(p.u - 0.3) < 1e-7 && std::fabs(p.v - 0.3) < 1e-7);
+                    found = found ||
+                            (std::fabs(p.u - 0.3) < 1e-7 && std::fabs(p.v - 0.3) < 1e-7);
         }
         lost += found ? 0 : 1;
     }

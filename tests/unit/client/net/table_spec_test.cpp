@@ -212,8 +212,9 @@ TEST(ProtoConvert, BoundingParamsMessageMatchesTheParameterList) {
     const bounds::BoundParams back = codec::params_from_proto(message);
     bounds::for_each_bound_param(back, [&](const bounds::BoundParamInfo& info, const auto& v) {
         bounds::for_each_bound_param(p, [&](const bounds::BoundParamInfo& other, const auto& w) {
-            if (std::string_view(info.name) == other.name)
+            if (std::string_view(info.name) == other.name) {
                 EXPECT_EQ(static_cast<double>(v), static_cast<double>(w)) << info.name;
+            }
         });
     });
 }
