@@ -145,6 +145,11 @@ struct Problem {
     double ci = 1.0, co = 1.0;
 };
 
+// Signs every admissible point of a sub-problem has (+1 / -1 strict, 0 = no rule).
+struct SideRule {
+    int light_side = 0, out_side = 0, g_side = 0;
+};
+
 // Residual and side functions at (u, v). r0, r1 = (h x n) . t_k vanish iff h || n where
 // n . g != 0 (generalized half-vector condition: R h = w_i + w_o, Walter et al. 2007
 // eq. 13; T h = eta w_i + w_o with eta = eta_i / eta_o, ibid. eq. 16, both up to scale).

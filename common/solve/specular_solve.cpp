@@ -1,16 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
-// All one-bounce specular paths of a triangle: breadth-first interval exclusion of
-// (u, v) boxes, Krawczyk isolation, Newton polish, forward-trace validation.
+// All one-bounce specular paths of a triangle. Per half-vector sub-problem the fast
+// method tries two cheap proofs before the rigorous interval search (interval_search.h):
+// direction-cone exclusion of the whole triangle (cone_exclusion.h), then a Newton root
+// from the centroid certified as the only root of the unit square. Every candidate root
+// is accepted by the forward-trace validation alone (path_geometry.cpp).
 #include "common/solve/specular_solve.h"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <optional>
+#include <utility>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "common/geometry/triangle.h"
+#include "common/solve/cone_exclusion.h"
+#include "common/solve/interval_search.h"
 #include "common/solve/solve_math.h"
 
 namespace caustics::solve {
@@ -20,122 +27,57 @@ using detail::Dual;
 using detail::Eval;
 using detail::Interval;
 using detail::Problem;
+using detail::SideRule;
+using detail::Start;
 
-// Signs every admissible point of a sub-problem has (+1 / -1 strict, 0 = no rule).
-struct SideRule {
-    int light_side = 0, out_side = 0, g_side = 0;
+// A box [u0, u1] x [v0, v1] of barycentric coordinates.
+struct UvBox {
+    double u0 = 0.0, u1 = 1.0, v0 = 0.0, v1 = 1.0;
 };
 
-struct Box {
-    double u0 = 0.0, v0 = 0.0, side = 1.0;
-};
-
-struct Start {
-    double u = 0.0, v = 0.0;
-    bool isolated = false;
-    Box box;
-    std::array<double, 4> y{};  // Krawczyk preconditioner (isolated boxes)
-};
-
-bool sign_possible(const Interval& x, int sign) {
-    return sign == 0 || (sign > 0 ? x.upper() > 0.0 : x.lower() < 0.0);
-}
-
-// Interval exclusion: a root needs r0 = r1 = 0 and the strict side signs.
-bool may_hold_root(const Eval<Interval>& e, const SideRule& rule) {
-    return e.r0.contains(0.0) && e.r1.contains(0.0) &&
-           sign_possible(e.light_side, rule.light_side) &&
-           sign_possible(e.out_side, rule.out_side) &&
-           sign_possible(e.g_side, rule.g_side);
-}
-
-bool finite(const Interval& x) {
-    return std::isfinite(x.lower()) && std::isfinite(x.upper());
-}
-
-enum class Krawczyk { unknown, excluded, unique };
-
-// Krawczyk operator (Krawczyk 1969; Moore, Kearfott & Cloud 2009, §8.2):
-//   K(X) = m - Y F(m) + (I - Y J(X)) (X - m),  Y = mid(J(X))^-1.
-// Every root in X lies in K(X); K(X) in int(X) proves exactly one root in X.
-Krawczyk krawczyk(const Problem& p, const Box& b, Start& start) {
-    const double half = 0.5 * b.side;
-    const std::array<double, 2> m{b.u0 + half, b.v0 + half};
-    const std::array<Interval, 2> x{Interval(b.u0, b.u0 + b.side),
-                                    Interval(b.v0, b.v0 + b.side)};
-    const Eval<Interval> fm = detail::evaluate(p, Interval(m[0]), Interval(m[1]));
+// True when the interval Jacobian of F over the box is regular: 0 is outside the
+// enclosure of det J = J00 J11 - J01 J10 (each entry once, so it holds det M for every
+// real M in J(X)). Then F is injective on the (convex) box: F(x) - F(y) = M (x - y)
+// with row k of M the gradient of F_k at a point of [x, y] (mean value theorem), M in
+// J(X), det M != 0, so F(x) = F(y) forces x = y.
+bool jacobian_regular_on(const Problem& p, const UvBox& b) {
     using DI = Dual<Interval>;
-    const Eval<DI> fj = detail::evaluate(p, DI{x[0], Interval(1.0), Interval(0.0)},
-                                         DI{x[1], Interval(0.0), Interval(1.0)});
-    const std::array<Interval, 4> j{fj.r0.du, fj.r0.dv, fj.r1.du, fj.r1.dv};
-    for (const Interval& e : j)
-        if (e.is_empty() || !finite(e))
-            return Krawczyk::unknown;
-    if (fm.r0.is_empty() || fm.r1.is_empty())
-        return Krawczyk::unknown;
-    const double a = j[0].midpoint(), bb = j[1].midpoint();
-    const double c = j[2].midpoint(), d = j[3].midpoint();
-    const double det = a * d - bb * c;
-    if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
-        return Krawczyk::unknown;
-    const std::array<double, 4> y{d / det, -bb / det, -c / det, a / det};
-    const std::array<Interval, 2> f{fm.r0, fm.r1};
-    const Interval dx(-half, half);  // X_j - m_j, exact
-    bool inside = true;
-    for (int i = 0; i < 2; ++i) {
-        const double yi0 = y[static_cast<std::size_t>(2 * i)];
-        const double yi1 = y[static_cast<std::size_t>(2 * i + 1)];
-        Interval k = m[static_cast<std::size_t>(i)] - (yi0 * f[0] + yi1 * f[1]);
-        for (int jj = 0; jj < 2; ++jj) {
-            const Interval yj = yi0 * j[static_cast<std::size_t>(jj)] +
-                                yi1 * j[static_cast<std::size_t>(2 + jj)];
-            k += ((i == jj ? 1.0 : 0.0) - yj) * dx;
-        }
-        const Interval& xi = x[static_cast<std::size_t>(i)];
-        if (math::intersect(k, xi).is_empty())
-            return Krawczyk::excluded;
-        inside = inside && k.lower() > xi.lower() && k.upper() < xi.upper();
-    }
-    if (inside)
-        start.y = y;
-    return inside ? Krawczyk::unique : Krawczyk::unknown;
+    const Eval<DI> e =
+        detail::evaluate(p, DI{Interval(b.u0, b.u1), Interval(1.0), Interval(0.0)},
+                         DI{Interval(b.v0, b.v1), Interval(0.0), Interval(1.0)});
+    const Interval det = e.r0.du * e.r1.dv - e.r0.dv * e.r1.du;
+    return !det.is_empty() && std::isfinite(det.lower()) && std::isfinite(det.upper()) &&
+           !det.contains(0.0);
 }
 
-// Newton on F(u, v) = 0 with the exact (dual-number) Jacobian; an isolated start falls
-// back to the simplified iteration x <- x - Y F(x), a contraction on its box.
-std::optional<std::array<double, 2>> newton(const Problem& p, const Start& s,
-                                            int max_iterations) {
-    using D = Dual<double>;
-    std::array<double, 2> x{s.u, s.v};
-    double last = 1.0;
-    for (int it = 0; it < max_iterations && last > 1e-15; ++it) {
-        const Eval<D> e = detail::evaluate(p, D{x[0], 1.0, 0.0}, D{x[1], 0.0, 1.0});
-        const double det = e.r0.du * e.r1.dv - e.r0.dv * e.r1.du;
-        if (!(std::fabs(det) > 0.0) || !std::isfinite(det))
-            break;
-        const double su = (e.r1.dv * e.r0.v - e.r0.dv * e.r1.v) / det;
-        const double sv = (e.r0.du * e.r1.v - e.r1.du * e.r0.v) / det;
-        x[0] -= su;
-        x[1] -= sv;
-        last = std::max(std::fabs(su), std::fabs(sv));
-        if (!(std::fabs(x[0]) < 10.0 && std::fabs(x[1]) < 10.0))
-            break;
-    }
-    if (last <= 1e-10)
-        return x;
-    if (!s.isolated)
+// Largest side of the box on which the fast method certifies a Newton root; past it the
+// interval Jacobian is rarely regular and the interval search is the cheaper proof.
+constexpr double k_max_certified_side = 2.0;
+// Newton iterations of the fast method's attempt: from the centroid of a small curved
+// triangle it converges in 4 to 6 when a root is near; a slow one is left to the search.
+constexpr int k_fast_newton_iterations = 8;
+
+// The fast method's second proof: Newton from the centroid converges to a root x*, and
+// F is injective on the box B = hull([0, 1]^2, x*), so x* is B's only root. The caller
+// polishes and validates it: inside the triangle it is the only path, outside (x* in
+// B \ triangle) the triangle has none. nullopt: not proven, search.
+std::optional<Start> certified_unique_root(const Problem& p, const SolveOptions& o) {
+    Start centroid;
+    centroid.u = centroid.v = 1.0 / 3.0;
+    const auto x = detail::newton(p, centroid, std::min(o.max_newton_iterations,
+                                                        k_fast_newton_iterations));
+    if (!x)
         return std::nullopt;
-    x = {s.u, s.v};
-    for (int it = 0; it < 50 * max_iterations; ++it) {
-        const Eval<double> e = detail::evaluate(p, x[0], x[1]);
-        const double su = s.y[0] * e.r0 + s.y[1] * e.r1;
-        const double sv = s.y[2] * e.r0 + s.y[3] * e.r1;
-        x[0] -= su;
-        x[1] -= sv;
-        if (std::max(std::fabs(su), std::fabs(sv)) <= 1e-15)
-            return x;
-    }
-    return x;  // the trace test decides
+    const UvBox b{std::min(0.0, (*x)[0]), std::max(1.0, (*x)[0]), std::min(0.0, (*x)[1]),
+                  std::max(1.0, (*x)[1])};
+    if (!(b.u1 - b.u0 <= k_max_certified_side && b.v1 - b.v0 <= k_max_certified_side))
+        return std::nullopt;
+    if (!jacobian_regular_on(p, b))
+        return std::nullopt;
+    Start s;
+    s.u = (*x)[0];
+    s.v = (*x)[1];
+    return s;
 }
 
 }  // namespace
@@ -172,50 +114,23 @@ SolveResult solve_paths_with_stats(const bounds::SpecularTriangle& tri, const Ve
         problems.push_back({exit, SideRule{-1, 1, 0}});
     }
     SolveStats& st = result.stats;
+    const bool fast = options.method == SolveMethod::fast;
     for (const auto& [p, rule] : problems) {
         std::vector<Start> starts;
-        std::vector<Box> level{Box{}}, next;
-        std::size_t used = 0;
-        while (!level.empty()) {
-            next.clear();
-            for (const Box& b : level) {
-                const double half = 0.5 * b.side;
-                Start s{b.u0 + half, b.v0 + half, false, b, {}};
-                if (used >= options.max_boxes) {
-                    st.work_exceeded = true;
-                    ++st.leaves;
-                    starts.push_back(s);
-                    continue;
-                }
-                ++used;
-                ++st.boxes;
-                const Interval bu(b.u0, b.u0 + b.side), bv(b.v0, b.v0 + b.side);
-                if (b.u0 + b.v0 > 1.0 + options.inside_slack ||
-                    !may_hold_root(detail::evaluate(p, bu, bv), rule)) {
-                    ++st.excluded;
-                    continue;
-                }
-                const Krawczyk k = krawczyk(p, b, s);
-                if (k == Krawczyk::excluded) {
-                    ++st.excluded;
-                } else if (k == Krawczyk::unique) {
-                    ++st.isolated;
-                    s.isolated = true;
-                    starts.push_back(s);
-                } else if (b.side <= options.min_box_size) {
-                    ++st.leaves;
-                    starts.push_back(s);
-                } else {
-                    for (int q = 0; q < 4; ++q)
-                        next.push_back(Box{b.u0 + (q & 1) * half, b.v0 + (q >> 1) * half,
-                                           half});
-                }
-            }
-            std::swap(level, next);
+        if (fast && detail::cone_excludes(p, rule)) {
+            ++st.cone_excluded;
+            continue;
+        }
+        if (const auto unique = fast ? certified_unique_root(p, options) : std::nullopt) {
+            ++st.certified;
+            starts.push_back(*unique);
+        } else {
+            st.searched += fast ? 1 : 0;
+            starts = detail::interval_search(p, rule, options, st);
         }
         for (const Start& s : starts) {
             ++st.newton_starts;
-            const auto x = newton(p, s, options.max_newton_iterations);
+            const auto x = detail::newton(p, s, options.max_newton_iterations);
             if (!x)
                 continue;
             auto path = detail::validate_path(tri, light, x2, event, ior, (*x)[0],

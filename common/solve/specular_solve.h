@@ -15,7 +15,17 @@ namespace caustics::solve {
 // The single specular event: reflection (R) or refraction (T).
 enum class Event { reflection, refraction };
 
+// How solve_paths_with_stats searches a triangle (both return every admissible path,
+// under the guarantee stated there):
+//   fast       direction-cone exclusion of the whole triangle, else Newton from its
+//              centroid with a uniqueness certificate (interval Jacobian regular on
+//              [0, 1]^2), else the rigorous search;
+//   rigorous   the interval search of the whole unit square alone (the reference the
+//              fast path is tested against).
+enum class SolveMethod { fast, rigorous };
+
 struct SolveOptions {
+    SolveMethod method = SolveMethod::fast;
     // Normal of the receiver plane through x2 on which the irradiance is measured. Zero:
     // the plane perpendicular to the outgoing ray (irradiance at normal incidence).
     Vec3 receiver_normal{0.0};
@@ -56,6 +66,11 @@ struct SolveStats {
     std::size_t leaves = 0;           // unresolved boxes at min_box_size (or cap)
     std::size_t newton_starts = 0;
     std::size_t rejected = 0;         // converged roots failing admissibility / trace
+    // Fast method, per sub-problem: triangle excluded by direction cones; Newton root
+    // certified unique on [0, 1]^2; neither, so the interval search ran.
+    std::size_t cone_excluded = 0;
+    std::size_t certified = 0;
+    std::size_t searched = 0;
     bool work_exceeded = false;       // max_boxes hit in some sub-problem
 };
 
@@ -72,9 +87,11 @@ struct SolveResult {
 // Degenerate triangles (geometry::Triangle::is_degenerate) have no paths.
 // Guarantee: boxes are discarded only by outward-rounded interval arithmetic (residual
 // or side signs exclude 0, or the Krawczyk image misses the box), so no root is lost
-// there. A root can be missed only in an unresolved leaf whose Newton start does not
-// converge to it (near a fold, det J ~ 0, or two roots in one leaf), or when max_boxes
-// is exceeded (stats.work_exceeded). Final acceptance is the double-precision trace.
+// there; the fast method skips that search only where it proves the same by other means
+// (cone_exclusion.h: no root; a regular interval Jacobian on [0, 1]^2: F injective there,
+// so a Newton root inside it is the only root). A root can be missed only in an
+// unresolved leaf whose Newton start does not converge to it (near a fold, det J ~ 0, or
+// two roots in one leaf), or when max_boxes is exceeded (stats.work_exceeded). Final acceptance is the double-precision trace.
 SolveResult solve_paths_with_stats(const bounds::SpecularTriangle& tri, const Vec3& light,
                                    const Vec3& x2, Event event, double ior,
                                    const SolveOptions& options = {});

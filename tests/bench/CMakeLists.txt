@@ -27,6 +27,15 @@ add_test(NAME solve_bench_smoke
           $<TARGET_FILE:caustics-solve-bench> ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(solve_bench_smoke PROPERTIES LABELS "bench;smoke")
 
+# The fast exact solver against the rigorous interval search (issue 10): random lookups
+# on meshes (10^5 each by default) or recorded solves; exit 1 on any difference. Smoke
+# test: a few lookups on one mesh (the unit test SolverComparison.* covers every mesh).
+add_executable(caustics-solve-compare solve_compare_bench.cpp)
+target_link_libraries(caustics-solve-compare PRIVATE caustics_test_support caustics_warnings)
+add_test(NAME solve_compare_smoke
+  COMMAND caustics-solve-compare --lookups 50 ${CAUSTICS_TEST_MESHES_DIR}/pool4k.obj)
+set_tests_properties(solve_compare_smoke PROPERTIES LABELS "bench;smoke")
+
 # Error of a render against a reference (relMSE), used by accuracy_time.py.
 add_executable(caustics-imgdiff imgdiff.cpp)
 target_link_libraries(caustics-imgdiff PRIVATE caustics_image caustics_warnings)

@@ -18,7 +18,7 @@ namespace {
 
 using namespace caustics;
 
-constexpr const char* k_usage = R"(usage: caustics-solve-bench FILE [--repeat R]
+constexpr const char* k_usage = R"(usage: caustics-solve-bench FILE [--repeat R] [--rigorous]
 
 Replays the exact-solver calls recorded by `caustics-render SCENE --record-solves FILE`
 (real camera lookups of a bounded render) on one thread, and prints per chain: solves,
@@ -27,6 +27,8 @@ solves per lookup, paths found, boxes examined per solve, and microseconds per s
 
   --repeat R   time each solve R times and keep the fastest (default 3: less noise on
                a shared machine)
+  --rigorous   time the rigorous interval search alone (SolveOptions::method rigorous;
+               the default is the fast method, which falls back to it)
   -h, --help   show this help
 )";
 
@@ -69,6 +71,7 @@ void print_group(const char* chain, const char* what, const std::vector<Timed>& 
 int main(int argc, char** argv) {
     std::string path;
     int repeat = 3;
+    solve::SolveMethod method = solve::SolveMethod::fast;
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (arg == "-h" || arg == "--help") {
@@ -80,6 +83,8 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "caustics-solve-bench: --repeat expects 1..1000\n");
                 return 2;
             }
+        } else if (arg == "--rigorous") {
+            method = solve::SolveMethod::rigorous;
         } else if (path.empty() && arg.rfind("-", 0) != 0) {
             path = arg;
         } else {
@@ -99,9 +104,11 @@ int main(int argc, char** argv) {
     }
     std::vector<Timed> by_chain[2];
     std::size_t paths[2] = {0, 0};
+    solve::SolveStats totals;
     for (const solve::SolveRecord& r : file->records) {
         solve::SolveOptions opt;
         opt.receiver_normal = r.receiver_normal;
+        opt.method = method;
         Timed t;
         t.micros = 1e300;
         for (int k = 0; k < repeat; ++k) {
@@ -113,14 +120,25 @@ int main(int argc, char** argv) {
                 t.micros, std::chrono::duration<double, std::micro>(end - start).count());
             t.paths = s.paths.size();
             t.boxes = s.stats.boxes;
+            if (k == 0) {
+                totals.cone_excluded += s.stats.cone_excluded;
+                totals.certified += s.stats.certified;
+                totals.searched += s.stats.searched;
+            }
         }
         const int c = r.event == solve::Event::reflection ? 0 : 1;
         paths[c] += t.paths;
         by_chain[c].push_back(t);
     }
-    std::printf("%s: %zu solves of %llu lookups, 1 thread, fastest of %d runs each\n",
+    std::printf("%s: %zu solves of %llu lookups, 1 thread, fastest of %d runs each, %s "
+                "method\n",
                 path.c_str(), file->records.size(),
-                static_cast<unsigned long long>(file->lookups), repeat);
+                static_cast<unsigned long long>(file->lookups), repeat,
+                method == solve::SolveMethod::fast ? "fast" : "rigorous");
+    if (method == solve::SolveMethod::fast)
+        std::printf("sub-problems: %zu excluded by cones, %zu certified unique roots, %zu "
+                    "interval searches\n",
+                    totals.cone_excluded, totals.certified, totals.searched);
     std::printf("%-5s %-10s %8s %10s %10s %10s %8s\n", "chain", "solves", "count",
                 "median us", "p90 us", "mean us", "boxes");
     const char* names[2] = {"R", "T"};

@@ -3,7 +3,8 @@
 add_library(caustics_test_support STATIC
   forward_oracle.cpp
   path_sampler.cpp
-  procedural_meshes.cpp)
+  procedural_meshes.cpp
+  solver_comparison.cpp)
 target_include_directories(caustics_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(caustics_test_support
   PUBLIC caustics_common

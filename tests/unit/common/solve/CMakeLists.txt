@@ -2,4 +2,4 @@
 # The exact specular path solver against the brute-force oracle (tests/support).
 caustics_add_unit_test(unit_solve_tests specular_solve_test.cpp solve_cases_test.cpp)
 target_link_libraries(unit_solve_tests PRIVATE caustics_test_support)
-target_sources(unit_solve_tests PRIVATE solve_record_test.cpp)
+target_sources(unit_solve_tests PRIVATE solve_record_test.cpp solve_fast_vs_rigorous_test.cpp)
