@@ -30,15 +30,14 @@ enum class Krawczyk { unknown, excluded, unique };
 // Krawczyk operator (Krawczyk 1969; Moore, Kearfott & Cloud 2009, §8.2):
 //   K(X) = m - Y F(m) + (I - Y J(X)) (X - m),  Y = mid(J(X))^-1.
 // Every root in X lies in K(X); K(X) in int(X) proves exactly one root in X.
-Krawczyk krawczyk(const Problem& p, const Box& b, Start& start) {
+// fj: the Dual<Interval> evaluation on the box (the interval Jacobian J(X)).
+Krawczyk krawczyk(const Problem& p, const Box& b, const Eval<Dual<Interval>>& fj,
+                  Start& start) {
     const double half = 0.5 * b.side;
     const std::array<double, 2> m{b.u0 + half, b.v0 + half};
     const std::array<Interval, 2> x{Interval(b.u0, b.u0 + b.side),
                                     Interval(b.v0, b.v0 + b.side)};
     const Eval<Interval> fm = detail::evaluate(p, Interval(m[0]), Interval(m[1]));
-    using DI = Dual<Interval>;
-    const Eval<DI> fj = detail::evaluate(p, DI{x[0], Interval(1.0), Interval(0.0)},
-                                         DI{x[1], Interval(0.0), Interval(1.0)});
     const std::array<Interval, 4> j{fj.r0.du, fj.r0.dv, fj.r1.du, fj.r1.dv};
     for (const Interval& e : j)
         if (e.is_empty() || !finite(e))
@@ -73,12 +72,30 @@ Krawczyk krawczyk(const Problem& p, const Box& b, Start& start) {
     return inside ? Krawczyk::unique : Krawczyk::unknown;
 }
 
+// The natural interval extension on a box is the value part of its Dual<Interval>
+// evaluation (the same operations on the same intervals).
+Eval<Interval> values(const Eval<Dual<Interval>>& e) {
+    return {e.r0.v, e.r1.v, e.light_side.v, e.out_side.v, e.g_side.v};
+}
+
+// Boxes larger than this side get the Dual<Interval> evaluation at once and take the
+// natural exclusion from its value part: on them the natural test alone almost never
+// excludes (recorded plane and pool lookups, issue 10), so a separate natural
+// evaluation first would be wasted work; smaller boxes try the cheaper one first.
+constexpr double k_dual_first_side = 0.25;
+
 }  // namespace
 
 std::vector<Start> interval_search(const Problem& p, const SideRule& rule,
-                                   const SolveOptions& options, SolveStats& st) {
+                                   const SolveOptions& options, SolveStats& st,
+                                   bool skip_square) {
     std::vector<Start> starts;
-    std::vector<Box> level{Box{}}, next;
+    std::vector<Box> level, next;
+    if (skip_square)  // its four quarters, unexamined: they cover the square
+        for (int q = 0; q < 4; ++q)
+            level.push_back(Box{0.5 * (q & 1), 0.5 * (q >> 1), 0.5});
+    else
+        level.push_back(Box{});
     std::size_t used = 0;
     while (!level.empty()) {
         next.clear();
@@ -93,13 +110,25 @@ std::vector<Start> interval_search(const Problem& p, const SideRule& rule,
             }
             ++used;
             ++st.boxes;
-            const Interval bu(b.u0, b.u0 + b.side), bv(b.v0, b.v0 + b.side);
-            if (b.u0 + b.v0 > 1.0 + options.inside_slack ||
-                !may_hold_root(detail::evaluate(p, bu, bv), rule)) {
+            if (b.u0 + b.v0 > 1.0 + options.inside_slack) {
                 ++st.excluded;
                 continue;
             }
-            const Krawczyk k = krawczyk(p, b, s);
+            using DI = Dual<Interval>;
+            const Interval bu(b.u0, b.u0 + b.side), bv(b.v0, b.v0 + b.side);
+            const bool dual_first = b.side > k_dual_first_side;
+            Eval<DI> fj;
+            if (dual_first)
+                fj = detail::evaluate(p, DI{bu, Interval(1.0), Interval(0.0)},
+                                      DI{bv, Interval(0.0), Interval(1.0)});
+            if (!may_hold_root(dual_first ? values(fj) : detail::evaluate(p, bu, bv), rule)) {
+                ++st.excluded;
+                continue;
+            }
+            if (!dual_first)
+                fj = detail::evaluate(p, DI{bu, Interval(1.0), Interval(0.0)},
+                                      DI{bv, Interval(0.0), Interval(1.0)});
+            const Krawczyk k = krawczyk(p, b, fj, s);
             if (k == Krawczyk::excluded) {
                 ++st.excluded;
             } else if (k == Krawczyk::unique) {

@@ -26,8 +26,11 @@ struct Start {
 // Returns the Newton starts of sub-problem (p, rule): isolated boxes (exactly one root,
 // Krawczyk) and unresolved leaves; every other box of [0, 1]^2 is proven root-free
 // (outward-rounded intervals). Counts boxes into st (work_exceeded past max_boxes).
+// skip_square: start from the square's four quarters (for a caller that knows the test
+// of the whole square would fail, e.g. its interval Jacobian is singular).
 std::vector<Start> interval_search(const Problem& p, const SideRule& rule,
-                                   const SolveOptions& options, SolveStats& st);
+                                   const SolveOptions& options, SolveStats& st,
+                                   bool skip_square = false);
 
 // Newton on F(u, v) = 0 from s; nullopt when it does not converge (an isolated start
 // falls back to the simplified iteration, whose result the trace test judges).

@@ -57,27 +57,32 @@ constexpr double k_max_certified_side = 2.0;
 // triangle it converges in 4 to 6 when a root is near; a slow one is left to the search.
 constexpr int k_fast_newton_iterations = 8;
 
+struct Certificate {
+    std::optional<Start> root;     // the only root of the certified box
+    bool square_singular = false;  // J([0, 1]^2) is not regular (Newton root inside it)
+};
+
 // The fast method's second proof: Newton from the centroid converges to a root x*, and
 // F is injective on the box B = hull([0, 1]^2, x*), so x* is B's only root. The caller
 // polishes and validates it: inside the triangle it is the only path, outside (x* in
-// B \ triangle) the triangle has none. nullopt: not proven, search.
-std::optional<Start> certified_unique_root(const Problem& p, const SolveOptions& o) {
+// B minus the triangle) the triangle has none. No root: not proven, search.
+Certificate certify_unique_root(const Problem& p, const SolveOptions& o) {
     Start centroid;
     centroid.u = centroid.v = 1.0 / 3.0;
     const auto x = detail::newton(p, centroid, std::min(o.max_newton_iterations,
                                                         k_fast_newton_iterations));
     if (!x)
-        return std::nullopt;
+        return {};
     const UvBox b{std::min(0.0, (*x)[0]), std::max(1.0, (*x)[0]), std::min(0.0, (*x)[1]),
                   std::max(1.0, (*x)[1])};
     if (!(b.u1 - b.u0 <= k_max_certified_side && b.v1 - b.v0 <= k_max_certified_side))
-        return std::nullopt;
+        return {};
     if (!jacobian_regular_on(p, b))
-        return std::nullopt;
+        return {std::nullopt, b.u1 - b.u0 == 1.0 && b.v1 - b.v0 == 1.0};
     Start s;
     s.u = (*x)[0];
     s.v = (*x)[1];
-    return s;
+    return {s, false};
 }
 
 }  // namespace
@@ -121,12 +126,15 @@ SolveResult solve_paths_with_stats(const bounds::SpecularTriangle& tri, const Ve
             ++st.cone_excluded;
             continue;
         }
-        if (const auto unique = fast ? certified_unique_root(p, options) : std::nullopt) {
+        const Certificate c = fast ? certify_unique_root(p, options) : Certificate{};
+        if (c.root) {
             ++st.certified;
-            starts.push_back(*unique);
+            starts.push_back(*c.root);
         } else {
+            // A singular J(X) on the square: its Krawczyk test would fail, so the search
+            // starts from the quarters.
             st.searched += fast ? 1 : 0;
-            starts = detail::interval_search(p, rule, options, st);
+            starts = detail::interval_search(p, rule, options, st, c.square_singular);
         }
         for (const Start& s : starts) {
             ++st.newton_starts;

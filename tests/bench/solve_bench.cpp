@@ -18,7 +18,7 @@ namespace {
 
 using namespace caustics;
 
-constexpr const char* k_usage = R"(usage: caustics-solve-bench FILE [--repeat R] [--rigorous]
+constexpr const char* k_usage = R"(usage: caustics-solve-bench FILE [--repeat R] [--rigorous] [--limit N]
 
 Replays the exact-solver calls recorded by `caustics-render SCENE --record-solves FILE`
 (real camera lookups of a bounded render) on one thread, and prints per chain: solves,
@@ -29,6 +29,7 @@ solves per lookup, paths found, boxes examined per solve, and microseconds per s
                a shared machine)
   --rigorous   time the rigorous interval search alone (SolveOptions::method rigorous;
                the default is the fast method, which falls back to it)
+  --limit N    replay only the first N recorded solves (e.g. under callgrind)
   -h, --help   show this help
 )";
 
@@ -72,6 +73,7 @@ int main(int argc, char** argv) {
     std::string path;
     int repeat = 3;
     solve::SolveMethod method = solve::SolveMethod::fast;
+    std::size_t limit = static_cast<std::size_t>(-1);
     for (int i = 1; i < argc; ++i) {
         const std::string arg = argv[i];
         if (arg == "-h" || arg == "--help") {
@@ -83,6 +85,13 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "caustics-solve-bench: --repeat expects 1..1000\n");
                 return 2;
             }
+        } else if (arg == "--limit" && i + 1 < argc) {
+            const long long n = std::atoll(argv[++i]);
+            if (n < 1) {
+                std::fprintf(stderr, "caustics-solve-bench: --limit expects N >= 1\n");
+                return 2;
+            }
+            limit = static_cast<std::size_t>(n);
         } else if (arg == "--rigorous") {
             method = solve::SolveMethod::rigorous;
         } else if (path.empty() && arg.rfind("-", 0) != 0) {
@@ -105,6 +114,8 @@ int main(int argc, char** argv) {
     std::vector<Timed> by_chain[2];
     std::size_t paths[2] = {0, 0};
     solve::SolveStats totals;
+    if (file->records.size() > limit)
+        file->records.resize(limit);
     for (const solve::SolveRecord& r : file->records) {
         solve::SolveOptions opt;
         opt.receiver_normal = r.receiver_normal;
