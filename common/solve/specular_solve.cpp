@@ -71,8 +71,8 @@ Certificate certify_unique_root(const Problem& p, const SolveOptions& o) {
     centroid.u = centroid.v = 1.0 / 3.0;
     const auto x = detail::newton(p, centroid, std::min(o.max_newton_iterations,
                                                         k_fast_newton_iterations));
-    if (!x)
-        return {};
+    if (!x || !std::isfinite((*x)[0]) || !std::isfinite((*x)[1]))
+        return {};  // (min / max below would silently drop a NaN)
     const UvBox b{std::min(0.0, (*x)[0]), std::max(1.0, (*x)[0]), std::min(0.0, (*x)[1]),
                   std::max(1.0, (*x)[1])};
     if (!(b.u1 - b.u0 <= k_max_certified_side && b.v1 - b.v0 <= k_max_certified_side))

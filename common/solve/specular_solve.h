@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Exact one-bounce specular paths light -> triangle -> point (ALGORITHM-render §5):
-// all solutions by interval exclusion + Krawczyk isolation + Newton, and their
-// generalized geometric term (irradiance per unit intensity, §6).
+// all solutions by interval exclusion + Krawczyk isolation + Newton (after two cheap
+// proofs, SolveMethod::fast), and their generalized geometric term (irradiance per unit
+// intensity, §6).
 #pragma once
 
 #include <cstddef>
