@@ -29,8 +29,8 @@
 namespace caustics::solve::detail {
 namespace {
 
-constexpr double k_margin = 1e-9;       // radians, absorbs rounding of the angles
-constexpr double k_enlarge = 1e-6;      // relative enlargement of the triangle
+constexpr double k_margin = 1e-9;   // radians, absorbs rounding of the angles
+constexpr double k_enlarge = 1e-6;  // relative enlargement of the triangle
 constexpr double k_half_pi = 0.5 * std::numbers::pi;
 
 struct Cone {

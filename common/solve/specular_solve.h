@@ -92,7 +92,8 @@ struct SolveResult {
 // (cone_exclusion.h: no root; a regular interval Jacobian on [0, 1]^2: F injective there,
 // so a Newton root inside it is the only root). A root can be missed only in an
 // unresolved leaf whose Newton start does not converge to it (near a fold, det J ~ 0, or
-// two roots in one leaf), or when max_boxes is exceeded (stats.work_exceeded). Final acceptance is the double-precision trace.
+// two roots in one leaf), or when max_boxes is exceeded (stats.work_exceeded). Final
+// acceptance is the double-precision trace.
 SolveResult solve_paths_with_stats(const bounds::SpecularTriangle& tri, const Vec3& light,
                                    const Vec3& x2, Event event, double ior,
                                    const SolveOptions& options = {});

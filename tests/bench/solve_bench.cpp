@@ -18,7 +18,8 @@ namespace {
 
 using namespace caustics;
 
-constexpr const char* k_usage = R"(usage: caustics-solve-bench FILE [--repeat R] [--rigorous] [--limit N]
+constexpr const char* k_usage = R"(usage: caustics-solve-bench FILE [--repeat R] [--rigorous]
+                           [--limit N]
 
 Replays the exact-solver calls recorded by `caustics-render SCENE --record-solves FILE`
 (real camera lookups of a bounded render) on one thread, and prints per chain: solves,

@@ -17,7 +17,8 @@ namespace {
 
 using namespace caustics;
 
-constexpr const char* k_usage = R"(usage: caustics-solve-compare [--lookups N] [--seed S] [--records FILE]... [MESH.obj]...
+constexpr const char* k_usage = R"(usage: caustics-solve-compare [--lookups N] [--seed S]
+                              [--records FILE]... [MESH.obj]...
 
 Solves the same tuples with the fast method (SolveOptions::method fast, the renderer's)
 and the rigorous interval search alone, and compares their paths: count, (u, v) within
@@ -33,12 +34,13 @@ one). Per --records FILE: every recorded solve. Exit status 1 on any difference.
 )";
 
 bool print(const std::string& name, const testing::ComparisonReport& r) {
-    std::printf("%-22s %8zu lookups %9zu solves  paths fast %7zu rigorous %7zu  "
-                "mismatched %zu  max |duv| %.1e  max rel dE %.1e  work cap %zu  "
-                "(fast: %zu cone-excluded, %zu certified, %zu searched)\n",
-                name.c_str(), r.lookups, r.solves, r.paths_fast, r.paths_rigorous,
-                r.mismatched_solves, r.max_uv_difference, r.max_irradiance_rel_difference,
-                r.work_exceeded, r.cone_excluded, r.certified, r.searched);
+    std::printf(
+        "%-22s %8zu lookups %9zu solves  paths fast %7zu rigorous %7zu  "
+        "mismatched %zu  max |duv| %.1e  max rel dE %.1e  work cap %zu  "
+        "(fast: %zu cone-excluded, %zu certified, %zu searched)\n",
+        name.c_str(), r.lookups, r.solves, r.paths_fast, r.paths_rigorous, r.mismatched_solves,
+        r.max_uv_difference, r.max_irradiance_rel_difference, r.work_exceeded, r.cone_excluded,
+        r.certified, r.searched);
     for (const std::string& m : r.first_mismatches)
         std::printf("  mismatch: %s\n", m.c_str());
     std::fflush(stdout);

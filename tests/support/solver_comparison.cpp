@@ -106,8 +106,8 @@ ComparisonReport compare_on_random_lookups(const geometry::Mesh& mesh, std::size
     constexpr double k_offsets[3] = {0.0, 1e-3, 1e-2};
     for (std::size_t draws = 0; report.lookups < lookups && draws < 20 * lookups + 100;
          ++draws) {
-        const auto k = std::min(count - 1, static_cast<std::size_t>(
-                                               uni(rng) * static_cast<double>(count)));
+        const auto k = std::min(
+            count - 1, static_cast<std::size_t>(uni(rng) * static_cast<double>(count)));
         if (mesh.is_degenerate(k))
             continue;
         const bounds::SpecularTriangle tri = bounds::specular_triangle_of(mesh, k);
@@ -120,7 +120,8 @@ ComparisonReport compare_on_random_lookups(const geometry::Mesh& mesh, std::size
             v = 1.0 - v;
         }
         const bool reflect = report.lookups % 2 == 0;
-        const solve::Event event = reflect ? solve::Event::reflection : solve::Event::refraction;
+        const solve::Event event =
+            reflect ? solve::Event::reflection : solve::Event::refraction;
         const double ior = reflect ? 1.0 : 1.33;
         const Vec3 n = tri.n0 + u * tri.dn1 + v * tri.dn2;
         const solve::detail::Forward<double> f =
@@ -140,13 +141,13 @@ ComparisonReport compare_on_random_lookups(const geometry::Mesh& mesh, std::size
             if (t >= 0 && t < static_cast<long long>(count))
                 tuples.push_back(static_cast<std::size_t>(t));
         }
-        tuples.push_back(std::min(count - 1, static_cast<std::size_t>(
-                                                 uni(rng) * static_cast<double>(count))));
+        tuples.push_back(std::min(
+            count - 1, static_cast<std::size_t>(uni(rng) * static_cast<double>(count))));
         for (const std::size_t t : tuples) {
             if (mesh.is_degenerate(t))
                 continue;
-            const solve::SolveRecord r{bounds::specular_triangle_of(mesh, t), light, x2,
-                                       receiver_normal, event, ior};
+            const solve::SolveRecord r{
+                bounds::specular_triangle_of(mesh, t), light, x2, receiver_normal, event, ior};
             compare_solve(r, tolerance, report);
         }
     }

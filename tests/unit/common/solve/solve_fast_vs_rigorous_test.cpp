@@ -42,9 +42,9 @@ TEST(SolverComparison, FastEqualsRigorousOnEveryVendoredMesh) {
 TEST(SolverComparison, ADroppedOrMovedPathIsAMismatch) {
     // One traced path on a flat mirror: light (0, 2, 0), x2 (1, 2, 0) reflect at (0.5, 0, 0).
     bounds::SpecularTriangle tri{Vec3(-1, 0, -1), Vec3(3, 0, 0), Vec3(0, 0, 3),
-                                 Vec3(0, 1, 0),   Vec3(0.0),    Vec3(0.0)};
-    const solve::SolveRecord r{tri, Vec3(0, 2, 0), Vec3(1, 2, 0), Vec3(0.0),
-                               solve::Event::reflection, 1.0};
+                                 Vec3(0, 1, 0),   Vec3(0.0),     Vec3(0.0)};
+    const solve::SolveRecord r{
+        tri, Vec3(0, 2, 0), Vec3(1, 2, 0), Vec3(0.0), solve::Event::reflection, 1.0};
     ComparisonReport ok;
     compare_solve(r, {}, ok);
     EXPECT_EQ(ok.paths_rigorous, 1u);
