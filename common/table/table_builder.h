@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/table/table.h"
+#include "common/util/huge_buffer.h"
 
 namespace caustics::table {
 
@@ -31,13 +32,9 @@ class TableShard {
     void add(std::uint32_t i, std::uint32_t j, std::uint32_t tuple, std::uint32_t tuple2,
              double bound);
 
-    // Reserves room for `count` contributions (the buffer otherwise grows by doubling).
-    void reserve(std::size_t count) { m_contributions.reserve(count); }
-    std::size_t size() const { return m_contributions.size(); }
+    std::size_t size() const { return m_size; }
     // Returns the heap bytes held by the buffer.
-    std::size_t bytes() const {
-        return m_contributions.capacity() * sizeof(Contribution);
-    }
+    std::size_t bytes() const;
 
   private:
     friend class TableBuilder;
@@ -46,10 +43,24 @@ class TableShard {
     void push(std::uint32_t i, std::uint32_t j, std::uint32_t tuple, std::uint32_t tuple2,
               double bound);
 
+    // Appends to the blocks (a new block when the last one is full): blocks are never
+    // moved or copied, unlike a growing vector.
+    void append(const Contribution& c) {
+        if (m_used == m_capacity)
+            new_block();
+        m_blocks.back()[m_used++] = c;
+        ++m_size;
+    }
+    void new_block();
+
     std::uint32_t m_res;
     std::uint32_t m_tuple_count;
     bool m_two_bounce;
-    std::vector<Contribution> m_contributions;
+    // Contributions in blocks of growing size (up to k_max_block), all full but the last.
+    std::vector<HugeBuffer<Contribution>> m_blocks;
+    std::size_t m_used = 0;      // entries in the last block
+    std::size_t m_capacity = 0;  // size of the last block
+    std::size_t m_size = 0;      // entries in all blocks
 };
 
 // Builds the table of one (res, chain, light, receiver). Contributions to the same (cell,
@@ -59,7 +70,9 @@ class TableShard {
 // >= the exact sum and identical whatever the thread count or arrival order.
 //
 // Memory: 24 bytes per contribution until finalize, which needs up to twice that while
-// it regroups by cell, plus the table itself (8 or 12 bytes per entry, 8 per cell).
+// it regroups them by cell (it frees each block once copied), plus the table itself (8
+// or 12 bytes per entry, 8 per cell). The blocks and the regrouped copy are huge-page
+// mappings (HugeBuffer), so filling them costs few page faults.
 class TableBuilder {
   public:
     // CHECKs 1 <= header.res <= k_max_table_res.
@@ -91,7 +104,7 @@ class TableBuilder {
     TableHeader m_header;
     mutable std::mutex m_mutex;
     TableShard m_direct;                              // single adds, under m_mutex
-    std::vector<std::vector<Contribution>> m_buffers; // merged shards, under m_mutex
+    std::vector<TableShard> m_merged;                 // merged shards, under m_mutex
 };
 
 } // namespace caustics::table
