@@ -43,9 +43,14 @@ Result<AcquiredTables> compute_here(const scene::Scene& scene, const TableSource
 
 // Fetches the tables through `client` (remote or embedded).
 Result<AcquiredTables> fetch(net::CacheClient& client, const net::SceneRequests& requests,
-                             const TableSource& request, const std::string& name) {
+                             const TableSource& request, const std::string& name,
+                             net::EmbeddedService* embedded = nullptr) {
     CAUSTICS_TRY(client.wait_connected());
     net::FetchOptions options;
+    if (embedded)  // computed here: used as computed, not fetched back from the DB
+        options.computed_here = [embedded](const table::TableKey& key) {
+            return embedded->take_computed(key);
+        };
     options.progress = request.progress;
     if (request.progress)
         options.note = note;
@@ -114,6 +119,7 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSour
         if (request.cache_db)
             options.db_path = *request.cache_db;
         options.threads = request.threads;
+        options.hand_over_computed = true;
         // No progress bar (-q, or stderr not a terminal): a line a minute while a table
         // is computed, so a long precompute still shows a sign of life.
         if (!request.progress || !isatty(STDERR_FILENO))
@@ -127,7 +133,7 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSour
         } else {
             what = "embedded cache " + (*service)->db_path().string();
             auto client = (*service)->client();
-            got = fetch(*client, requests, request, what);
+            got = fetch(*client, requests, request, what, service->get());
         }
     }
     if (!got) {

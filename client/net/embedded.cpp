@@ -28,6 +28,7 @@ Result<std::unique_ptr<EmbeddedService>> EmbeddedService::start(
     server.listen = options.listen;
     server.heartbeat = options.heartbeat;
     server.heartbeat_interval = options.heartbeat_interval;
+    server.hand_over_computed = options.hand_over_computed;
     auto state = std::make_unique<State>();
     CAUSTICS_TRY_ASSIGN(state->server, server_api::EmbeddedServer::start(server));
     return std::unique_ptr<EmbeddedService>(new EmbeddedService(std::move(state)));
@@ -47,6 +48,10 @@ int EmbeddedService::port() const { return m_state->server->port(); }
 
 const std::filesystem::path& EmbeddedService::db_path() const {
     return m_state->server->db_path();
+}
+
+std::optional<table::Table> EmbeddedService::take_computed(const table::TableKey& key) {
+    return m_state->server->take_computed(key);
 }
 
 Result<std::filesystem::path> default_cache_db() {

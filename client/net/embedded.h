@@ -14,6 +14,7 @@
 #include <string>
 
 #include "client/net/cache_client.h"
+#include "common/table/table.h"
 #include "common/util/result.h"
 
 namespace grpc {
@@ -32,6 +33,9 @@ struct EmbeddedOptions {
     // sign of life where no progress bar shows (caustics-render -q, or no terminal).
     std::function<void(const std::string&)> heartbeat;
     std::chrono::milliseconds heartbeat_interval{60'000};
+    // Keep the tables this service computes for take_computed (a render asking for
+    // them gets them without a fetch and decode of the stored copy).
+    bool hand_over_computed = false;
 };
 
 class EmbeddedService {
@@ -56,6 +60,9 @@ class EmbeddedService {
     int port() const;
     // Returns the SQLite file in use.
     const std::filesystem::path& db_path() const;
+    // With hand_over_computed: returns (and forgets) the table of `key` that this
+    // service computed and stored (bit for bit what a fetch decodes), else nullopt.
+    std::optional<table::Table> take_computed(const table::TableKey& key);
 
     // Implementation state (the server_api::EmbeddedServer; embedded.cpp).
     struct State;

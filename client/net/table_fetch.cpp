@@ -168,7 +168,17 @@ Result<std::vector<table::Table>> fetch_scene_tables(CacheClient& client,
     // 4. Stream the tables.
     const auto fetch_start = std::chrono::steady_clock::now();
     std::vector<table::Table> tables;
-    for (const bounds::TablePlan& request : requests.tables) {
+    for (std::size_t k = 0; k < requests.tables.size(); ++k) {
+        const bounds::TablePlan& request = requests.tables[k];
+        if (!tickets[k].complete && options.computed_here) {
+            if (std::optional<table::Table> here = options.computed_here(request.key)) {
+                CAUSTICS_TRY_ASSIGN(table::Table adopted,
+                                    adopt_table(std::move(*here), request));
+                tables.push_back(std::move(adopted));
+                ++r.handed_over;
+                continue;
+            }
+        }
         std::unique_ptr<ProgressBar> bar;
         std::uint32_t shown = 0;
         CAUSTICS_TRY_ASSIGN(

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ namespace caustics::net {
 struct FetchOptions {
     bool progress = true;                          // progress bars on a terminal (stderr)
     std::function<void(const std::string&)> note;  // one line per event; may be empty
+    // When set: asked first for each table computed for this fetch; a table it returns
+    // is used instead of streaming the stored copy (the embedded service's
+    // take_computed: the same table, not encoded and decoded again).
+    std::function<std::optional<table::Table>(const table::TableKey&)> computed_here;
 };
 
 // What an acquisition did.
@@ -33,6 +38,7 @@ struct FetchReport {
     std::size_t meshes_uploaded = 0;  // uploads done (missing on the server)
     std::uint64_t upload_bytes = 0;   // canonical mesh bytes sent
     std::uint64_t table_bytes = 0;    // serialized table bytes received
+    std::size_t handed_over = 0;      // computed tables taken from computed_here
     std::uint64_t stream_resumes = 0; // table streams resumed at a later band
     double seconds = 0.0;             // the whole acquisition, wall time
     double wait_seconds = 0.0;        // waiting for precompute jobs

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <deque>
+#include <mutex>
 #include <optional>
 #include <system_error>
 
@@ -18,6 +20,13 @@ namespace caustics::server_api {
 // Declared in destruction order: the host stops first, then the scheduler (inside the
 // core) waits for its jobs, then the store closes, then the DB lock is released.
 struct EmbeddedServer::State {
+    // Computed tables kept for take_computed (hand_over_computed), oldest first.
+    struct HandOver {
+        std::mutex mutex;
+        std::deque<table::Table> tables;
+        std::size_t bytes = 0;
+    };
+    HandOver hand_over;
     std::filesystem::path db_path;
     std::optional<store::DbLock> lock;  // shared: renders share a DB, a server excludes
     std::unique_ptr<store::SqliteStore> store;
@@ -61,6 +70,18 @@ Result<std::unique_ptr<EmbeddedServer>> EmbeddedServer::start(
     core_options.scheduler.producer = options.producer;
     core_options.scheduler.heartbeat = options.heartbeat;
     core_options.scheduler.heartbeat_interval = options.heartbeat_interval;
+    if (options.hand_over_computed) {
+        State::HandOver* hand_over = &state->hand_over;  // outlives the scheduler
+        core_options.scheduler.on_stored = [hand_over](table::Table&& table) {
+            std::lock_guard guard(hand_over->mutex);
+            hand_over->bytes += table.bytes();
+            hand_over->tables.push_back(std::move(table));
+            while (hand_over->bytes > k_hand_over_bytes && !hand_over->tables.empty()) {
+                hand_over->bytes -= hand_over->tables.front().bytes();
+                hand_over->tables.pop_front();
+            }
+        };
+    }
     // No recover(): the DB's unfinished jobs belong to other renders (live, or killed:
     // stale until `caustics-cache jobs --drop --stale`), never run or waited for here.
     state->core = std::make_unique<service::CacheCore>(*state->store, core_options);
@@ -77,5 +98,19 @@ std::shared_ptr<grpc::Channel> EmbeddedServer::in_process_channel() {
 int EmbeddedServer::port() const { return m_state->host->port(); }
 
 const std::filesystem::path& EmbeddedServer::db_path() const { return m_state->db_path; }
+
+std::optional<table::Table> EmbeddedServer::take_computed(const table::TableKey& key) {
+    State::HandOver& h = m_state->hand_over;
+    std::lock_guard lock(h.mutex);
+    for (auto it = h.tables.begin(); it != h.tables.end(); ++it) {
+        if (it->header().key != key)
+            continue;
+        std::optional<table::Table> out(std::move(*it));
+        h.bytes -= out->bytes();
+        h.tables.erase(it);
+        return out;
+    }
+    return std::nullopt;
+}
 
 }  // namespace caustics::server_api

@@ -10,8 +10,10 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "common/table/table.h"
 #include "common/util/result.h"
 
 namespace grpc {
@@ -30,7 +32,13 @@ struct EmbeddedServerOptions {
     // scheduler's heartbeat), e.g. for a render with no progress bar.
     std::function<void(const std::string&)> heartbeat;
     std::chrono::milliseconds heartbeat_interval{60'000};
+    // Keep each table a job computes (after storing it) for take_computed, up to
+    // k_hand_over_bytes in all (the oldest are dropped beyond: fetched as stored then).
+    bool hand_over_computed = false;
 };
+
+// The most bytes of computed tables an embedded server keeps for take_computed.
+inline constexpr std::size_t k_hand_over_bytes = std::size_t{4} << 30;
 
 class EmbeddedServer {
   public:
@@ -54,6 +62,11 @@ class EmbeddedServer {
     int port() const;
     // Returns the SQLite file in use.
     const std::filesystem::path& db_path() const;
+    // With hand_over_computed: returns (and forgets) the table of `key` that a job of
+    // this server computed and stored, the same table a fetch would decode from the
+    // store, without encoding, storing and decoding it again (issue 16); nullopt when
+    // no job here computed it (or it was dropped).
+    std::optional<table::Table> take_computed(const table::TableKey& key);
 
     // Implementation state (store, core, host; embedded_server.cpp).
     struct State;

@@ -206,7 +206,8 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     if (table->header().key != job->key)
         return finish(job, JobPhase::failed,
                       "internal: the computed table's key differs from the job's");
-    const std::vector<std::uint8_t> payload = table::serialize(*table);
+    std::vector<std::uint8_t> payload = table::serialize(*table);
+    const std::size_t payload_bytes = payload.size();
     const store::TableRecord record = store::make_table_record(
         *table, bounds::mesh_hashes_of(job->plan), m_options.producer, report.seconds);
     std::string put_error;
@@ -222,11 +223,14 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
                                    static_cast<std::int64_t>(report.seconds * 1000.0 + 0.5));
         }
     }
+    std::vector<std::uint8_t>().swap(payload);  // stored: free it before the hand-over
     if (!put_error.empty())
         return finish(job, JobPhase::failed, std::move(put_error));
     job->done.store(job->total, std::memory_order_relaxed);
     log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms)", key,
-                          table->entry_count(), payload.size(), report.seconds * 1000.0));
+                          table->entry_count(), payload_bytes, report.seconds * 1000.0));
+    if (m_options.on_stored)
+        m_options.on_stored(std::move(*table));
     finish(job, JobPhase::succeeded, "");
 }
 

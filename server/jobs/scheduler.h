@@ -67,6 +67,10 @@ struct SchedulerOptions {
     // it even under -q: a long precompute keeps a sign of life). From bounder threads.
     std::function<void(const std::string&)> heartbeat;
     std::chrono::milliseconds heartbeat_interval{60'000};
+    // When set: gets each table a job computed, once it is stored and before the job
+    // is marked succeeded (the embedded server hands it to its own render, which then
+    // needs no fetch and decode of the stored copy). From the job's thread.
+    std::function<void(table::Table&&)> on_stored;
 };
 
 // The outcome of submit().
