@@ -5,6 +5,7 @@
 // max-only splat.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -138,6 +139,9 @@ int main(int argc, char** argv) {
     const auto paths = testing::sample_paths(refs, setup, samples, 1, {}, &sample_stats);
 
     std::vector<Run> runs;
+    // Per path, the bound of the first run of each mode (NaN where not counted), for the
+    // tail report: how much of a high bound / true comes from the sum over sub-domains.
+    std::vector<double> sum_bounds, max_bounds;
     for (const std::string& mode : modes)
         for (int threads : threads_list) {
             Run run;
@@ -151,7 +155,12 @@ int main(int argc, char** argv) {
                                                          &run.report);
             run.entries = t.entry_count();
             std::vector<double> ratios;
-            for (const auto& p : paths) {
+            std::vector<double>& path_bounds = mode == "max" ? max_bounds : sum_bounds;
+            const bool keep = path_bounds.empty();
+            if (keep)
+                path_bounds.assign(paths.size(), std::nan(""));
+            for (std::size_t k = 0; k < paths.size(); ++k) {
+                const auto& p = paths[k];
                 if (!p.irradiance.reliable) {
                     ++run.unreliable;
                     continue;
@@ -170,8 +179,11 @@ int main(int argc, char** argv) {
                     ++run.unbounded;
                     continue;
                 }
-                if (p.irradiance.value > 0.0)
+                if (p.irradiance.value > 0.0) {
                     ratios.push_back(e->bound / p.irradiance.value);
+                    if (keep)
+                        path_bounds[k] = e->bound;
+                }
             }
             run.median = percentile(ratios, 0.5);
             run.p99 = percentile(ratios, 0.99);
@@ -183,6 +195,37 @@ int main(int argc, char** argv) {
     std::printf("%-4s %7s %9s %10s %11s %9s %10s %9s %9s %9s %9s\n", "mode", "threads",
                 "wall_s", "ms/tri", "nodes/tri", "us/node", "entries", "median", "p99",
                 "unbounded", "missing");
+    if (!sum_bounds.empty() && !max_bounds.empty()) {
+        // The tail of the sum splat: paths at or above its p99 of bound / true, with the
+        // factor the sum over certified sub-domains adds to the max-only bound of the
+        // same (cell, triangle), and the max-only bound / true of those paths.
+        std::vector<double> sum_ratio;
+        for (std::size_t k = 0; k < paths.size(); ++k)
+            if (std::isfinite(sum_bounds[k]) && std::isfinite(max_bounds[k]))
+                sum_ratio.push_back(sum_bounds[k] / paths[k].irradiance.value);
+        const double p99 = percentile(sum_ratio, 0.99);
+        std::vector<double> factor, max_ratio, all_factor;
+        for (std::size_t k = 0; k < paths.size(); ++k) {
+            if (!std::isfinite(sum_bounds[k]) || !std::isfinite(max_bounds[k]))
+                continue;
+            all_factor.push_back(sum_bounds[k] / max_bounds[k]);
+            if (sum_bounds[k] / paths[k].irradiance.value < p99)
+                continue;
+            factor.push_back(sum_bounds[k] / max_bounds[k]);
+            max_ratio.push_back(max_bounds[k] / paths[k].irradiance.value);
+        }
+        const auto above = [](const std::vector<double>& v, double x) {
+            return 100.0 * static_cast<double>(std::count_if(
+                               v.begin(), v.end(), [x](double f) { return f > x; })) /
+                   static_cast<double>(std::max<std::size_t>(v.size(), 1));
+        };
+        std::printf("tail: %zu paths at sum bound/true >= p99 %.3f: sum/max bound median "
+                    "%.3f, p90 %.3f, > 1.5 in %.1f %%; their max-only bound/true median "
+                    "%.3f. All %zu paths: sum/max > 1.01 in %.1f %%, > 1.5 in %.1f %%\n",
+                    factor.size(), p99, percentile(factor, 0.5), percentile(factor, 0.9),
+                    above(factor, 1.5), percentile(max_ratio, 0.5), all_factor.size(),
+                    above(all_factor, 1.01), above(all_factor, 1.5));
+    }
     FILE* csv = csv_path.empty() ? nullptr : std::fopen(csv_path.c_str(), "a");
     for (const Run& r : runs) {
         const double tris = static_cast<double>(std::max<std::size_t>(r.report.triangles, 1));
