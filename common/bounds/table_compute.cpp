@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <ctime>
 #include <string>
 
 #include "common/table/table_builder.h"
@@ -15,6 +16,13 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// CPU seconds the calling thread has used.
+double thread_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 }  // namespace
@@ -66,11 +74,12 @@ table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh
         table::TableShard shard;
         TriangleStats stats;
         double busy = 0.0;
+        double busy_cpu = 0.0;
     };
     std::vector<Worker> worker_state;
     worker_state.reserve(static_cast<std::size_t>(workers));
     for (int w = 0; w < workers; ++w)
-        worker_state.push_back(Worker{builder.make_shard(), {}, 0.0});
+        worker_state.push_back(Worker{builder.make_shard(), {}, 0.0, 0.0});
     const std::string label = "bounds " + std::string(scene::chain_name(spec.chain)) +
                               " light " + std::to_string(spec.light) + " receiver " +
                               std::to_string(spec.receiver);
@@ -78,6 +87,7 @@ table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh
     std::atomic<std::size_t> triangles_done{0};
     parallel_for(items.size(), workers, [&](std::size_t k, int w) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double cpu0 = thread_cpu_seconds();
         const Item& item = items[k];
         const geometry::Mesh& mesh = *meshes[item.object];
         TriangleJob job;
@@ -95,6 +105,7 @@ table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh
             shard.add(static_cast<std::uint32_t>(c.i), static_cast<std::uint32_t>(c.j),
                       item.tuple, c.bound);
         ws.busy += seconds_since(t0);
+        ws.busy_cpu += thread_cpu_seconds() - cpu0;
         bar.advance();
         if (options.on_progress)
             options.on_progress(triangles_done.fetch_add(1) + 1, items.size());
@@ -109,6 +120,7 @@ table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh
         builder.merge(std::move(ws.shard));
         r.stats += ws.stats;
         r.triangle_seconds += ws.busy;
+        r.triangle_cpu_seconds += ws.busy_cpu;
     }
     table::Table table = builder.finalize(static_cast<unsigned>(threads));
     r.seconds = seconds_since(start);

@@ -33,7 +33,9 @@ struct TableReport {
     std::size_t triangles = 0;  // non-degenerate triangles bounded
     TriangleStats stats;
     double seconds = 0.0;       // wall time, bounding + finalize
-    double triangle_seconds = 0.0;  // summed per-triangle CPU time of the bounding
+    double triangle_seconds = 0.0;  // summed per-triangle time of the bounding (wall)
+    // The same on the workers' thread CPU clocks: not inflated by other processes.
+    double triangle_cpu_seconds = 0.0;
 };
 
 struct ComputeResult {

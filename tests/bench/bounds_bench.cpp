@@ -192,9 +192,9 @@ int main(int argc, char** argv) {
     std::printf("scene %s, chain %s, %zu triangles, res %d, %zu paths traced (%zu admissible)\n",
                 scene_path.c_str(), std::string(scene::chain_name(chain)).c_str(), refs.size(),
                 scene->caustics.grid_resolution, sample_stats.drawn, sample_stats.admissible);
-    std::printf("%-4s %7s %9s %10s %11s %9s %10s %9s %9s %9s %9s\n", "mode", "threads",
-                "wall_s", "ms/tri", "nodes/tri", "us/node", "entries", "median", "p99",
-                "unbounded", "missing");
+    std::printf("%-4s %7s %9s %10s %10s %11s %9s %10s %9s %9s %9s %9s\n", "mode",
+                "threads", "wall_s", "ms/tri", "cpu_ms/tri", "nodes/tri", "us/node",
+                "entries", "median", "p99", "unbounded", "missing");
     if (!sum_bounds.empty() && !max_bounds.empty()) {
         // The tail of the sum splat: paths at or above its p99 of bound / true, with the
         // factor the sum over certified sub-domains adds to the max-only bound of the
@@ -231,8 +231,9 @@ int main(int argc, char** argv) {
         const double tris = static_cast<double>(std::max<std::size_t>(r.report.triangles, 1));
         const double nodes = static_cast<double>(r.report.stats.nodes);
         const double cpu_ms = 1e3 * r.report.triangle_seconds / tris;
-        std::printf("%-4s %7d %9.2f %10.3f %11.1f %9.2f %10zu %9.3f %9.3f %9zu %9zu\n",
-                    r.mode.c_str(), r.threads, r.report.seconds, cpu_ms, nodes / tris,
+        std::printf("%-4s %7d %9.2f %10.3f %10.3f %11.1f %9.2f %10zu %9.3f %9.3f %9zu %9zu\n",
+                    r.mode.c_str(), r.threads, r.report.seconds, cpu_ms,
+                    1e3 * r.report.triangle_cpu_seconds / tris, nodes / tris,
                     1e6 * r.report.triangle_seconds / nodes, r.entries, r.median, r.p99,
                     r.unbounded, r.violations);
         if (csv)
@@ -244,8 +245,9 @@ int main(int argc, char** argv) {
     }
     if (csv)
         std::fclose(csv);
-    std::printf("ms/tri = summed per-triangle bounding time / triangles (CPU per triangle);"
-                " median, p99 = bound / true irradiance over reliable paths; missing = paths "
+    std::printf("ms/tri = summed per-triangle bounding time / triangles (wall clock per "
+                "triangle); cpu_ms/tri = the same on the thread CPU clock (not inflated by "
+                "other processes); median, p99 = bound / true irradiance over reliable paths; missing = paths "
                 "whose (cell, triangle) entry is absent or below the true value\n");
     for (const Run& r : runs)
         if (r.mode == "sum" && r.violations > 0)
