@@ -206,6 +206,7 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     if (table->header().key != job->key)
         return finish(job, JobPhase::failed,
                       "internal: the computed table's key differs from the job's");
+    const auto store_start = Clock::now();
     std::vector<std::uint8_t> payload = table::serialize(*table);
     const std::size_t payload_bytes = payload.size();
     const store::TableRecord record = store::make_table_record(
@@ -227,8 +228,10 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     if (!put_error.empty())
         return finish(job, JobPhase::failed, std::move(put_error));
     job->done.store(job->total, std::memory_order_relaxed);
-    log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms)", key,
-                          table->entry_count(), payload_bytes, report.seconds * 1000.0));
+    log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms; encoded and "
+                          "stored in {:.1f} ms)",
+                          key, table->entry_count(), payload_bytes, report.seconds * 1000.0,
+                          ms_since(store_start)));
     if (m_options.on_stored)
         m_options.on_stored(std::move(*table));
     finish(job, JobPhase::succeeded, "");
