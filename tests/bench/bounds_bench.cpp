@@ -247,8 +247,9 @@ int main(int argc, char** argv) {
         std::fclose(csv);
     std::printf("ms/tri = summed per-triangle bounding time / triangles (wall clock per "
                 "triangle); cpu_ms/tri = the same on the thread CPU clock (not inflated by "
-                "other processes); median, p99 = bound / true irradiance over reliable paths; missing = paths "
-                "whose (cell, triangle) entry is absent or below the true value\n");
+                "other processes); median, p99 = bound / true irradiance over reliable "
+                "paths; missing = paths whose (cell, triangle) entry is absent or below the "
+                "true value\n");
     for (const Run& r : runs)
         if (r.mode == "sum" && r.violations > 0)
             return 3;
