@@ -91,6 +91,40 @@ class QuietService {
 
 }  // namespace
 
+class PendingStores {
+  public:
+    PendingStores(std::unique_ptr<QuietService> quiet,
+                  std::unique_ptr<net::EmbeddedService> service, bool progress)
+        : m_quiet(std::move(quiet)), m_service(std::move(service)), m_progress(progress) {}
+    // Waits for the service's jobs (the stores of tables handed over), then closes it.
+    ~PendingStores() {
+        const auto start = std::chrono::steady_clock::now();
+        const bool waiting = m_service->jobs_pending();
+        if (waiting && m_progress)
+            note("storing the computed tables in " + m_service->db_path().string() +
+                 " (waiting for it to finish)");
+        const std::vector<std::string> failures = m_service->wait_for_jobs();
+        if (waiting && m_progress && failures.empty()) {
+            char text[64];
+            std::snprintf(text, sizeof text, "tables stored in %.1f s more", seconds_since(start));
+            note(text);
+        }
+        for (const std::string& f : failures)
+            std::fprintf(stderr,
+                         "caustics-render: warning: %s; the output is complete, but the "
+                         "table is not cached (the next render computes it again)\n",
+                         f.c_str());
+        m_service.reset();  // before m_quiet restores the log threshold
+    }
+    PendingStores(const PendingStores&) = delete;
+    PendingStores& operator=(const PendingStores&) = delete;
+
+  private:
+    std::unique_ptr<QuietService> m_quiet;  // the service's info lines stay quiet meanwhile
+    std::unique_ptr<net::EmbeddedService> m_service;
+    bool m_progress;
+};
+
 Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSource& request) {
     const auto start = std::chrono::steady_clock::now();
     if (scene.caustics.grid_resolution > bounds::k_max_bounds_res)
@@ -114,7 +148,7 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSour
         auto client = net::CacheClient::connect(request.server->address, options);
         got = fetch(*client, requests, request, what);
     } else {
-        const QuietService quiet;
+        auto quiet = std::make_unique<QuietService>();
         net::EmbeddedOptions options;
         if (request.cache_db)
             options.db_path = *request.cache_db;
@@ -134,6 +168,11 @@ Result<AcquiredTables> acquire_tables(const scene::Scene& scene, const TableSour
             what = "embedded cache " + (*service)->db_path().string();
             auto client = (*service)->client();
             got = fetch(*client, requests, request, what, service->get());
+            client.reset();
+            // The render goes on while the service's jobs store what they handed over.
+            if (got && got->computed > 0)
+                got->pending_stores = std::make_shared<PendingStores>(
+                    std::move(quiet), std::move(*service), request.progress);
         }
     }
     if (!got) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -35,6 +36,10 @@ struct TableSource {
     std::optional<std::string> cache_db;  // --cache-db PATH (embedded mode)
 };
 
+// The embedded service of a render whose jobs still store tables they handed over
+// (render_tables.cpp).
+class PendingStores;
+
 struct AcquiredTables {
     std::vector<table::Table> tables;   // one per (chain, light, receiver) computed
     std::vector<std::string> warnings;  // chains not available, fallbacks, with why
@@ -42,6 +47,12 @@ struct AcquiredTables {
     std::string source;                 // e.g. "server 10.0.0.2:50051: 2 cached, 0 computed"
     std::size_t cached = 0;             // tables the service already had (warm start)
     std::size_t computed = 0;           // tables computed now (service job or in-process)
+    // Embedded service, cold start: the computed tables are handed over before they are
+    // stored, and the service's jobs store them while the render runs. Destroying this
+    // (with the AcquiredTables, at the end of main) waits for them, with a status line,
+    // and warns of each store that failed (the render's output stands; the next render
+    // computes that table again). Null when nothing is being stored.
+    std::shared_ptr<PendingStores> pending_stores;
 };
 
 // Returns every table the scene calls for. Fails when the scene's parameters exceed the

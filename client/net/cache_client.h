@@ -139,8 +139,11 @@ class CacheClient {
 
     // Follows the job of `key` until it ends, calling on_update for every message (may
     // be empty); re-watches by key after a dropped stream. Returns the last update.
+    // With `stop`: asked after each update; true ends the watch there (the last update
+    // returned may then be of a running job).
     Result<JobUpdate> watch_job(const table::TableKey& key,
-                                const std::function<void(const JobUpdate&)>& on_update);
+                                const std::function<void(const JobUpdate&)>& on_update,
+                                const std::function<bool()>& stop = {});
 
     // Streams the complete table `key` band by band, resuming at the first missing band
     // after a dropped stream, and returns it decoded (table_io checks the end-to-end

@@ -37,7 +37,8 @@ grpc::Status data_loss(grpc::ClientContext& ctx, std::string message) {
 }  // namespace
 
 Result<JobUpdate> CacheClient::watch_job(
-    const table::TableKey& key, const std::function<void(const JobUpdate&)>& on_update) {
+    const table::TableKey& key, const std::function<void(const JobUpdate&)>& on_update,
+    const std::function<bool()>& stop) {
     v1::WatchJobRequest request;
     request.set_table_key(codec::key_bytes(key));
     JobUpdate last;
@@ -59,6 +60,13 @@ Result<JobUpdate> CacheClient::watch_job(
                     on_update(last);
                 if (is_terminal(last.phase))
                     finished = true;
+                if (!finished && stop && stop()) {
+                    ctx.TryCancel();  // the caller has what it waited for
+                    while (reader->Read(&message)) {
+                    }
+                    (void)reader->Finish();
+                    return grpc::Status::OK;
+                }
             }
             grpc::Status status = reader->Finish();
             if (status.ok() && !finished)  // ended without a final state: watch again

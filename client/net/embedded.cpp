@@ -54,6 +54,12 @@ std::optional<table::Table> EmbeddedService::take_computed(const table::TableKey
     return m_state->server->take_computed(key);
 }
 
+bool EmbeddedService::jobs_pending() const { return m_state->server->jobs_pending(); }
+
+std::vector<std::string> EmbeddedService::wait_for_jobs() {
+    return m_state->server->wait_for_jobs();
+}
+
 Result<std::filesystem::path> default_cache_db() {
     if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) {
         const std::filesystem::path base(xdg);

@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "client/net/cache_client.h"
 #include "common/table/table.h"
@@ -61,8 +62,14 @@ class EmbeddedService {
     // Returns the SQLite file in use.
     const std::filesystem::path& db_path() const;
     // With hand_over_computed: returns (and forgets) the table of `key` that this
-    // service computed and stored (bit for bit what a fetch decodes), else nullopt.
+    // service computed (bit for bit what a fetch decodes once it is stored), else
+    // nullopt. Its job may still be storing it: see wait_for_jobs.
     std::optional<table::Table> take_computed(const table::TableKey& key);
+    // Returns true while a job of this service is queued or running.
+    bool jobs_pending() const;
+    // Waits until no job of this service is queued or running; returns one line per
+    // table take_computed returned whose store then failed (empty: all stored).
+    std::vector<std::string> wait_for_jobs();
 
     // Implementation state (the server_api::EmbeddedServer; embedded.cpp).
     struct State;

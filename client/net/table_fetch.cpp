@@ -27,25 +27,39 @@ void say(const FetchOptions& options, const std::string& line) {
 }
 
 // Follows the job of `request` with a progress bar (created once the total is known).
-Result<void> wait_for_job(CacheClient& client, const bounds::TablePlan& request,
-                          const FetchOptions& options) {
+// With options.computed_here: asks it after every update and stops watching as soon as
+// it returns the table (the job may still be storing it), which is then returned.
+Result<std::optional<table::Table>> wait_for_job(CacheClient& client,
+                                                 const bounds::TablePlan& request,
+                                                 const FetchOptions& options) {
     std::unique_ptr<ProgressBar> bar;
     std::uint64_t shown = 0;
+    std::optional<table::Table> here;
+    std::function<bool()> stop;
+    if (options.computed_here)
+        stop = [&] {
+            here = options.computed_here(request.key);
+            return here.has_value();
+        };
     CAUSTICS_TRY_ASSIGN(
         const JobUpdate last,
-        client.watch_job(request.key, [&](const JobUpdate& update) {
-            if (!bar && update.triangles_total > 0)
-                bar = std::make_unique<ProgressBar>("precompute " + label_of(request),
-                                                    update.triangles_total, options.progress);
-            if (bar && update.triangles_done > shown) {
-                bar->advance(update.triangles_done - shown);
-                shown = update.triangles_done;
-            }
-        }));
+        client.watch_job(
+            request.key,
+            [&](const JobUpdate& update) {
+                if (!bar && update.triangles_total > 0)
+                    bar = std::make_unique<ProgressBar>("precompute " + label_of(request),
+                                                        update.triangles_total,
+                                                        options.progress);
+                if (bar && update.triangles_done > shown) {
+                    bar->advance(update.triangles_done - shown);
+                    shown = update.triangles_done;
+                }
+            },
+            stop));
     if (bar)
         bar->finish();
-    if (last.phase == RemoteJobPhase::succeeded)
-        return {};
+    if (here || last.phase == RemoteJobPhase::succeeded)
+        return here;
     if (last.phase == RemoteJobPhase::failed)
         return fail(ErrorCode::invalid_argument, "server " + client.target() +
                                                      ": precompute of table " +
@@ -156,10 +170,11 @@ Result<std::vector<table::Table>> fetch_scene_tables(CacheClient& client,
         tickets.push_back(ticket);
     }
     const auto wait_start = std::chrono::steady_clock::now();
+    std::vector<std::optional<table::Table>> handed(tickets.size());
     for (std::size_t k = 0; k < tickets.size(); ++k) {
         if (tickets[k].complete)
             continue;
-        CAUSTICS_TRY(wait_for_job(client, requests.tables[k], options));
+        CAUSTICS_TRY_ASSIGN(handed[k], wait_for_job(client, requests.tables[k], options));
         ++r.computed;
         if (tickets[k].coalesced)
             ++r.coalesced;
@@ -171,7 +186,9 @@ Result<std::vector<table::Table>> fetch_scene_tables(CacheClient& client,
     for (std::size_t k = 0; k < requests.tables.size(); ++k) {
         const bounds::TablePlan& request = requests.tables[k];
         if (!tickets[k].complete && options.computed_here) {
-            if (std::optional<table::Table> here = options.computed_here(request.key)) {
+            if (!handed[k])  // the job ended before the watch saw the hand-over
+                handed[k] = options.computed_here(request.key);
+            if (std::optional<table::Table>& here = handed[k]) {
                 CAUSTICS_TRY_ASSIGN(table::Table adopted,
                                     adopt_table(std::move(*here), request));
                 tables.push_back(std::move(adopted));

@@ -24,7 +24,9 @@ struct FetchOptions {
     std::function<void(const std::string&)> note;  // one line per event; may be empty
     // When set: asked first for each table computed for this fetch; a table it returns
     // is used instead of streaming the stored copy (the embedded service's
-    // take_computed: the same table, not encoded and decoded again).
+    // take_computed: the same table, not encoded and decoded again). Asked after every
+    // progress update of the job too: the wait ends as soon as it returns the table,
+    // before the job has stored it (the caller waits for the store itself).
     std::function<std::optional<table::Table>(const table::TableKey&)> computed_here;
 };
 

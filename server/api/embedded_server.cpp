@@ -10,6 +10,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include "common/table/key_text.h"
 #include "server/service/cache_core.h"
 #include "server/service/service_host.h"
 #include "server/store/db_lock.h"
@@ -25,6 +26,7 @@ struct EmbeddedServer::State {
         std::mutex mutex;
         std::deque<table::Table> tables;
         std::size_t bytes = 0;
+        std::vector<table::TableKey> taken;  // keys take_computed returned, for wait_for_jobs
     };
     HandOver hand_over;
     std::filesystem::path db_path;
@@ -72,7 +74,7 @@ Result<std::unique_ptr<EmbeddedServer>> EmbeddedServer::start(
     core_options.scheduler.heartbeat_interval = options.heartbeat_interval;
     if (options.hand_over_computed) {
         State::HandOver* hand_over = &state->hand_over;  // outlives the scheduler
-        core_options.scheduler.on_stored = [hand_over](table::Table&& table) {
+        core_options.scheduler.on_encoded = [hand_over](table::Table&& table) {
             std::lock_guard guard(hand_over->mutex);
             hand_over->bytes += table.bytes();
             hand_over->tables.push_back(std::move(table));
@@ -108,9 +110,33 @@ std::optional<table::Table> EmbeddedServer::take_computed(const table::TableKey&
         std::optional<table::Table> out(std::move(*it));
         h.bytes -= out->bytes();
         h.tables.erase(it);
+        h.taken.push_back(key);
         return out;
     }
     return std::nullopt;
+}
+
+bool EmbeddedServer::jobs_pending() const {
+    const jobs::Scheduler& scheduler = m_state->core->scheduler();
+    return scheduler.running() + scheduler.queued() > 0;
+}
+
+std::vector<std::string> EmbeddedServer::wait_for_jobs() {
+    jobs::Scheduler& scheduler = m_state->core->scheduler();
+    while (jobs_pending())
+        scheduler.wait_idle(std::chrono::steady_clock::now() + std::chrono::milliseconds(250));
+    std::vector<table::TableKey> taken;
+    {
+        std::lock_guard lock(m_state->hand_over.mutex);
+        taken.swap(m_state->hand_over.taken);
+    }
+    std::vector<std::string> failures;
+    for (const table::TableKey& key : taken) {
+        const std::optional<jobs::JobStatus> st = scheduler.status_of_key(key);
+        if (st && st->phase == jobs::JobPhase::failed)
+            failures.push_back("table " + table::short_key(key) + ": " + st->error);
+    }
+    return failures;
 }
 
 }  // namespace caustics::server_api

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/table/table.h"
 #include "common/util/result.h"
@@ -32,8 +33,9 @@ struct EmbeddedServerOptions {
     // scheduler's heartbeat), e.g. for a render with no progress bar.
     std::function<void(const std::string&)> heartbeat;
     std::chrono::milliseconds heartbeat_interval{60'000};
-    // Keep each table a job computes (after storing it) for take_computed, up to
-    // k_hand_over_bytes in all (the oldest are dropped beyond: fetched as stored then).
+    // Keep each table a job computes for take_computed as soon as it is encoded, while
+    // the job stores it (a render does not wait for the store), up to k_hand_over_bytes
+    // in all (the oldest are dropped beyond: fetched as stored then).
     bool hand_over_computed = false;
 };
 
@@ -63,10 +65,18 @@ class EmbeddedServer {
     // Returns the SQLite file in use.
     const std::filesystem::path& db_path() const;
     // With hand_over_computed: returns (and forgets) the table of `key` that a job of
-    // this server computed and stored, the same table a fetch would decode from the
-    // store, without encoding, storing and decoding it again (issue 16); nullopt when
-    // no job here computed it (or it was dropped).
+    // this server computed, the same table a fetch would decode from the store once it
+    // is stored, without storing and decoding it first (issue 16); nullopt when no job
+    // here computed it (or it was dropped). Its job may still be storing it
+    // (wait_for_jobs).
     std::optional<table::Table> take_computed(const table::TableKey& key);
+    // Returns true while a job of this server is queued or running (e.g. storing a
+    // table already handed over).
+    bool jobs_pending() const;
+    // Waits until no job of this server is queued or running, and returns one line per
+    // table handed over by take_computed whose job then failed to store it ("table
+    // 1f2e3d4c: storing the table failed: ..."); empty when every one was stored.
+    std::vector<std::string> wait_for_jobs();
 
     // Implementation state (store, core, host; embedded_server.cpp).
     struct State;

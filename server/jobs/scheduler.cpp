@@ -209,8 +209,21 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
     const auto store_start = Clock::now();
     std::vector<std::uint8_t> payload = table::serialize(*table);
     const std::size_t payload_bytes = payload.size();
+    const std::size_t entries = table->entry_count();
     const store::TableRecord record = store::make_table_record(
         *table, bounds::mesh_hashes_of(job->plan), m_options.producer, report.seconds);
+    const double encode_ms = ms_since(store_start);
+    if (m_options.on_encoded) {
+        // Handed over before the (seconds long) store: the render goes on meanwhile.
+        m_options.on_encoded(std::move(*table));
+        table.reset();
+        {
+            std::lock_guard<std::mutex> lock(m_mutex);
+            ++job->version;  // a watcher looks for the hand-over again
+        }
+        m_changed.notify_all();
+    }
+    const auto put_start = Clock::now();
     std::string put_error;
     {
         std::lock_guard<std::mutex> lock(m_write_mutex);
@@ -224,16 +237,14 @@ void Scheduler::run(const std::shared_ptr<Job>& job) {
                                    static_cast<std::int64_t>(report.seconds * 1000.0 + 0.5));
         }
     }
-    std::vector<std::uint8_t>().swap(payload);  // stored: free it before the hand-over
+    std::vector<std::uint8_t>().swap(payload);
     if (!put_error.empty())
         return finish(job, JobPhase::failed, std::move(put_error));
     job->done.store(job->total, std::memory_order_relaxed);
-    log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms; encoded and "
-                          "stored in {:.1f} ms)",
-                          key, table->entry_count(), payload_bytes, report.seconds * 1000.0,
-                          ms_since(store_start)));
-    if (m_options.on_stored)
-        m_options.on_stored(std::move(*table));
+    log::info(fmt::format("table {} computed ({} entries, {} bytes, {:.1f} ms; encoded in "
+                          "{:.1f} ms, stored in {:.1f} ms)",
+                          key, entries, payload_bytes, report.seconds * 1000.0, encode_ms,
+                          ms_since(put_start)));
     finish(job, JobPhase::succeeded, "");
 }
 

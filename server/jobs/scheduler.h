@@ -67,10 +67,13 @@ struct SchedulerOptions {
     // it even under -q: a long precompute keeps a sign of life). From bounder threads.
     std::function<void(const std::string&)> heartbeat;
     std::chrono::milliseconds heartbeat_interval{60'000};
-    // When set: gets each table a job computed, once it is stored and before the job
-    // is marked succeeded (the embedded server hands it to its own render, which then
-    // needs no fetch and decode of the stored copy). From the job's thread.
-    std::function<void(table::Table&&)> on_stored;
+    // When set: gets each table a job computed as soon as it is encoded for the store,
+    // before it is stored (the embedded server hands it to its own render, which then
+    // renders while the job stores it, and needs no fetch and decode of the stored
+    // copy). The job stays `running` until the table is stored (then `succeeded`) or the
+    // store fails (`failed`); watchers get one more update (a new version) right after
+    // the call. From the job's thread.
+    std::function<void(table::Table&&)> on_encoded;
 };
 
 // The outcome of submit().
