@@ -58,6 +58,10 @@ Result<std::optional<table::Table>> wait_for_job(CacheClient& client,
             stop));
     if (bar)
         bar->finish();
+    // Handed over but ended (e.g. its store failed, reported by the service's owner)
+    // before the watch asked: the table is still this render's.
+    if (!here && options.computed_here)
+        here = options.computed_here(request.key);
     if (here || last.phase == RemoteJobPhase::succeeded)
         return here;
     if (last.phase == RemoteJobPhase::failed)

@@ -81,9 +81,10 @@ add_executable(worker_integration_test
   worker_connect_test.cpp
   worker_drop_proxy.cpp
   worker_embedded_test.cpp
+  worker_store_test.cpp
   worker_test_env.cpp)
 target_link_libraries(worker_integration_test PRIVATE caustics_net_embedded caustics_warnings
-  gRPC::grpc++ GTest::gtest_main)
+  gRPC::grpc++ SQLite::SQLite3 GTest::gtest_main)
 target_compile_definitions(worker_integration_test PRIVATE
   CAUSTICS_TEST_MESHES="${CAUSTICS_TEST_MESHES_DIR}")
 gtest_discover_tests(worker_integration_test DISCOVERY_TIMEOUT 60

@@ -59,6 +59,28 @@ check "embedded counters: 1 hit, 1 miss, 1 computed" test \
 "$render" a.json --out e3.exr --cache-db "$tmp/own/cache.db" -q >e3.out 2>e3.err
 check "--cache-db creates its own DB" test -s "$tmp/own/cache.db"
 
+# 1b. The table is stored while the render runs (issue 16); a store that fails (here a
+#     trigger refuses the payload insert) leaves the image, a warning and no half table.
+command -v sqlite3 >/dev/null || fail "the sqlite3 shell is needed for section 1b"
+"$render" a.json --out s0.exr --cache-db "$tmp/refuse.db" --threads 2 -q >s0.out 2>s0.err
+sqlite3 refuse.db "DELETE FROM table_meshes; DELETE FROM payloads; DELETE FROM tables;
+    CREATE TRIGGER refuse BEFORE
+    INSERT ON payloads BEGIN SELECT RAISE(ABORT, 'test refuses payloads'); END;"
+"$render" a.json --out s1.exr --cache-db "$tmp/refuse.db" --threads 2 >s1.out 2>s1.err
+rc=$?
+check "failed store: exit 0" test $rc -eq 0
+check "failed store: image written" test -s s1.exr
+check "failed store: the table was computed" grep -q '0 cached, 1 computed' s1.out
+check "failed store: a warning names the failure" \
+    grep -q 'warning: table .*storing the table failed.*test refuses payloads.*not cached' s1.err
+check "failed store: no table row left" test "$(sqlite3 refuse.db 'SELECT count(*) FROM tables')" = 0
+sqlite3 refuse.db "DROP TRIGGER refuse"
+"$render" a.json --out s2.exr --cache-db "$tmp/refuse.db" --threads 2 >s2.out 2>s2.err
+check "after a failed store the next render computes and stores" \
+    bash -c "grep -q '0 cached, 1 computed' s2.out && ! grep -q warning s2.err"
+"$render" b.json --out s3.exr --cache-db "$tmp/refuse.db" --threads 2 >s3.out 2>s3.err
+check "then the table is fetched from the DB" grep -q '1 cached, 0 computed.*warm start' s3.out
+
 # 2. A caustics-server process on an ephemeral loopback port.
 "$server" --listen 127.0.0.1:0 --port-file "$tmp/port" --db "$tmp/server.db" --threads 2 \
     >server.log 2>&1 &
