@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // caustics-render: renders a scene's caustics with the bound tables and writes EXR
 // (CONTRACT.md). Tables come from acquire_tables (render_tables.h).
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +18,7 @@
 #include "client/render/embree_scene.h"
 #include "client/render/integrator.h"
 #include "client/render/light_tracer.h"
+#include "client/render/photon_budget.h"
 #include "client/net/embedded.h"
 #include "client/render/renderer.h"
 #include "client/render/solve_recorder.h"
@@ -91,10 +93,12 @@ void print_stats(const render::RenderResult& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const cli::RenderOptions options = cli::parse_render_options(argc, argv);
+    cli::RenderOptions options = cli::parse_render_options(argc, argv);
     auto scene = scene::load_scene(options.scene_path);
     if (!scene)
         return error(scene.error().message);
+    if (!options.mode_given)  // the scene's render.mode (default auto; checked on load)
+        options.mode = cli::mode_of_name(scene->render.mode).value_or(render::RenderMode::automatic);
     for (const std::string& w : scene->warnings)
         std::fprintf(stderr, "caustics-render: warning: %s\n", w.c_str());
     std::optional<render::Camera> camera;
@@ -162,17 +166,47 @@ int main(int argc, char** argv) {
         recorder.emplace(options.record_lookups);
         integrator_options.solve_recorder = &*recorder;
     }
-    auto integrator = render::Integrator::create(*scene, *embree, tables.tables,
-                                                 integrator_options);
-    if (!integrator)
-        return error(integrator.error().message);
     std::optional<render::LightTracer> light_tracer;
-    if (options.mode == render::RenderMode::lighttrace) {
-        auto made = render::LightTracer::create(*scene, *embree, render::covered_chains(*scene));
+    const bool auto_image = options.mode == render::RenderMode::automatic && camera;
+    if (options.mode == render::RenderMode::lighttrace || auto_image) {
+        auto made = render::LightTracer::create(
+            *scene, *embree,
+            auto_image ? render::covered_chains(tables.tables) : render::covered_chains(*scene));
         if (!made)
             return error(made.error().message);
         light_tracer = std::move(*made);
     }
+    std::uint64_t photons = options.photons;
+    if (auto_image) {
+        // Auto mode's photon budget (photon_budget.h), then the camera side's MIS inputs.
+        const render::PilotView pilot = render::pilot_view(
+            *scene, *embree, *camera, render::covered_chains(tables.tables));
+        if (photons == 0)
+            photons = render::auto_photon_budget(pilot, render::k_max_photons_per_pass);
+        std::vector<double> omegas;
+        for (std::size_t l = 0; l < light_tracer->light_count(); ++l)
+            omegas.push_back(light_tracer->cone(l).solid_angle);
+        if (!options.quiet) {
+            const double omega = omegas.empty() ? 0.0 : *std::max_element(omegas.begin(), omegas.end());
+            std::printf("auto: %llu photons per light per pass (%s; %zu of %zu pixels see a "
+                        "receiver; densities balance at about %.3g)\n",
+                        static_cast<unsigned long long>(photons),
+                        options.photons ? "--photons" : "photon_budget.h", pilot.seen,
+                        pilot.pixels,
+                        render::balanced_photon_count(pilot, integrator_options.gamma.value, omega));
+        }
+        if (photons == 0) {
+            light_tracer.reset();  // nothing seen directly: bounded alone (weights 1)
+        } else {
+            integrator_options.mis.heuristic = options.mis;
+            integrator_options.mis.camera = &*camera;
+            integrator_options.mis.photons_per_sr = render::photons_per_steradian(photons, omegas);
+        }
+    }
+    auto integrator = render::Integrator::create(*scene, *embree, tables.tables,
+                                                 integrator_options);
+    if (!integrator)
+        return error(integrator.error().message);
 
     render::RenderSettings settings;
     settings.spp = options.spp.value_or(options.time_budget ? k_unlimited_spp
@@ -181,7 +215,7 @@ int main(int argc, char** argv) {
     settings.threads = threads;
     settings.seed = options.seed.value_or(scene->render.seed);
     settings.tile = options.tile;
-    settings.photons_per_pass = options.photons;
+    settings.photons_per_pass = photons;
     settings.progress = !options.quiet;
     const render::LightTracer* lt = light_tracer ? &*light_tracer : nullptr;
     auto result = options.irradiance_map
@@ -198,8 +232,10 @@ int main(int argc, char** argv) {
     for (const table::Table& t : tables.tables)
         provenance.tables.push_back(&t);
     provenance.precompute_seconds = tables.seconds;
-    provenance.gamma =
-        options.mode == render::RenderMode::bounded ? integrator_options.gamma.value : 0.0;
+    provenance.gamma = options.mode == render::RenderMode::bounded ||
+                               options.mode == render::RenderMode::automatic
+                           ? integrator_options.gamma.value
+                           : 0.0;
     // Every output is written to a temporary first and renamed only when all are done, so
     // a failure (e.g. of the preview) leaves none of them behind.
     StagedFiles staged;
@@ -242,7 +278,8 @@ int main(int argc, char** argv) {
     if (!options.quiet) {
         std::printf("rendered %d spp in %.2f s (%s", result->passes, result->seconds,
                     cli::mode_name(options.mode));
-        if (options.mode == render::RenderMode::bounded)
+        if (options.mode == render::RenderMode::bounded ||
+            options.mode == render::RenderMode::automatic)
             std::printf(", gamma %s %g", cli::gamma_mode_name(options.gamma_mode),
                         integrator_options.gamma.value);
         std::printf("); precompute %.2f s\n", tables.seconds);

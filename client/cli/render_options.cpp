@@ -28,9 +28,14 @@ Common options:
   --time-budget SEC    render whole passes while the next one is expected to end within
                        SEC seconds of rendering (precompute not counted); --spp, if
                        given, still caps the passes
-  --mode M             bounded (default): tuples drawn with P = min(gamma B, 1);
+  --mode M             auto (default; or the scene's render.mode): bounded tuple
+                       sampling and light-traced photons together, each caustic path
+                       weighted by multiple importance sampling (--mis), caustics seen
+                       through mirrors or water by bounded alone (docs/AUTO_MODE.md);
+                       bounded: tuples drawn with P = min(gamma B, 1);
                        enumerate: every listed tuple solved (P = 1), the reference;
                        lighttrace: plain light tracing from the lights (no tables)
+  --mis H              auto mode's heuristic: balance (default) or power
   --gamma G            the value of the gamma rule (default: the scene's render.gamma)
   --gamma-mode M       fixed (default): P = min(G B, 1) with one global gamma G, the
                        optimum of the total variance proxy for a given number of solves
@@ -59,10 +64,12 @@ Options for scripting or debugging:
   --require-server     fail when the cache service cannot deliver the tables, instead of
                        computing them in-process (same result, not cached)
   --exposure EV        preview exposure in stops (default 0)
-  --photons N          lighttrace photons per light per pass, 1 to 17592186044416
-                       (2^44: the photon streams' index; memory stays bounded, the
-                       photons are traced in chunks of 4M) (default: one per pixel, or
-                       per cell for --irradiance-map)
+  --photons N          photons per light per pass of lighttrace and auto mode, 1 to
+                       17592186044416 (2^44: the photon streams' index; memory stays
+                       bounded, the photons are traced in chunks of 4M) (default:
+                       lighttrace one per pixel, or per cell for --irradiance-map;
+                       auto 4 per pixel that sees a receiver directly, 0 if none:
+                       client/render/photon_budget.h; auto --irradiance-map traces none)
   --max-specular-depth N  specular bounces along camera paths, 0 to 1000 (default 10)
   --stats              print estimator and light-tracer counters
   --record-solves FILE write the exact-solver calls of the first cell lookups to FILE
@@ -107,8 +114,18 @@ const char* mode_name(render::RenderMode mode) {
     case render::RenderMode::bounded: return "bounded";
     case render::RenderMode::enumerate: return "enumerate";
     case render::RenderMode::lighttrace: return "lighttrace";
+    case render::RenderMode::automatic: return "auto";
     }
     return "?";
+}
+
+std::optional<render::RenderMode> mode_of_name(std::string_view name) {
+    for (const render::RenderMode m :
+         {render::RenderMode::automatic, render::RenderMode::bounded,
+          render::RenderMode::enumerate, render::RenderMode::lighttrace})
+        if (name == mode_name(m))
+            return m;
+    return std::nullopt;
 }
 
 const char* gamma_mode_name(table::GammaChoice::Mode mode) {
@@ -149,10 +166,15 @@ RenderOptions parse_render_options(int argc, char** argv) {
                                                           table::GammaChoice::variance_target};
             o.gamma_mode = modes[args.choice({"fixed", "expected-samples", "variance-target"})];
         } else if (arg == "--mode") {
-            constexpr render::RenderMode modes[] = {render::RenderMode::bounded,
-                                                    render::RenderMode::enumerate,
-                                                    render::RenderMode::lighttrace};
-            o.mode = modes[args.choice({"bounded", "enumerate", "lighttrace"})];
+            constexpr render::RenderMode modes[] = {
+                render::RenderMode::automatic, render::RenderMode::bounded,
+                render::RenderMode::enumerate, render::RenderMode::lighttrace};
+            o.mode = modes[args.choice({"auto", "bounded", "enumerate", "lighttrace"})];
+            o.mode_given = true;
+        } else if (arg == "--mis") {
+            constexpr render::MisHeuristic heuristics[] = {render::MisHeuristic::balance,
+                                                           render::MisHeuristic::power};
+            o.mis = heuristics[args.choice({"balance", "power"})];
         } else if (arg == "--seed") {
             o.seed = args.unsigned_integer();  // [0, 2^64 - 1]
         } else if (arg == "--threads") {

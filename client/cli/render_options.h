@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "client/cli/render_tables.h"
 #include "client/render/integrator.h"
@@ -23,7 +24,9 @@ struct RenderOptions {
     std::optional<double> time_budget;    // seconds
     std::optional<double> gamma;          // default: the scene's render.gamma (fixed)
     table::GammaChoice::Mode gamma_mode = table::GammaChoice::fixed;
-    render::RenderMode mode = render::RenderMode::bounded;
+    render::RenderMode mode = render::RenderMode::automatic;  // the scene's render.mode
+    bool mode_given = false;              // --mode given (else the scene's render.mode)
+    render::MisHeuristic mis = render::MisHeuristic::balance;  // --mis (auto mode)
     std::optional<std::uint64_t> seed;    // default: the scene's render.seed
     std::optional<int> threads;
     render::TileSpec tile;
@@ -44,8 +47,10 @@ struct RenderOptions {
 // on a usage error prints "caustics-render: <message>" to stderr and exits 2.
 RenderOptions parse_render_options(int argc, char** argv);
 
-// Returns "bounded", "enumerate" or "lighttrace".
+// Returns "bounded", "enumerate", "lighttrace" or "auto".
 const char* mode_name(render::RenderMode mode);
+// Returns the mode named `name` (one of mode_name's), or nullopt.
+std::optional<render::RenderMode> mode_of_name(std::string_view name);
 // Returns "fixed", "expected-samples" or "variance-target".
 const char* gamma_mode_name(table::GammaChoice::Mode mode);
 

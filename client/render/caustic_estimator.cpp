@@ -26,6 +26,7 @@ CausticEstimator::CausticEstimator(const scene::Scene& scene, const EmbreeScene&
         p.table = &t;
         p.light = light.position;
         p.intensity = light.intensity;
+        p.light_index = t.header().light;
         p.event = t.chain() == scene::Chain::R ? solve::Event::reflection
                                                : solve::Event::refraction;
         const std::size_t cells = static_cast<std::size_t>(t.res()) * t.res();
@@ -94,7 +95,8 @@ Spectrum CausticEstimator::tuple_contribution(std::size_t table_index, std::uint
 
 Spectrum CausticEstimator::contribution(std::size_t table_index, std::uint32_t tuple,
                                         const Vec3& x, ReceiverSide side,
-                                        IntegratorStats* stats, bool record) const {
+                                        IntegratorStats* stats, bool record,
+                                        const BoundedMis* mis, double probability) const {
     const Prepared& p = m_tables[table_index];
     const table::TableHeader& h = p.table->header();
     const table::TupleRef ref = h.tuples.decode(tuple);
@@ -143,14 +145,23 @@ Spectrum CausticEstimator::contribution(std::size_t table_index, std::uint32_t t
             const double c = std::fabs(glm::dot(path.incident, path.shading_normal));
             f = Spectrum(1.0 - fresnel_dielectric(c, 1.0 / path.eta));
         }
-        sum += f * p.intensity * path.irradiance;
+        double weight = 1.0;
+        if (mis) {
+            // w_B = h(p_cam P_T, N q E_j / Omega), q = 1 - F for T (the photon's branch
+            // probability), 1 for R (mis_weights.h).
+            const double q = p.event == solve::Event::reflection ? 1.0 : f[0];
+            const double photon = photon_area_density(
+                (*mis->photons_per_sr)[p.light_index], q, path.irradiance);
+            weight = mis_weight(mis->camera_density * probability, photon, mis->heuristic);
+        }
+        sum += f * p.intensity * (path.irradiance * weight);
     }
     return sum;
 }
 
 Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
                                       ReceiverSide side, SampleRng& rng,
-                                      IntegratorStats* stats) const {
+                                      IntegratorStats* stats, const BoundedMis* mis) const {
     if (receiver >= m_by_receiver.size() || m_by_receiver[receiver].empty())
         return Spectrum(0.0);
     const geometry::Receiver& quad = m_scene->receivers[receiver].quad;
@@ -169,7 +180,8 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
         if (stats)
             ++stats->lookups;
         const bool record = m_options.solve_recorder && m_options.solve_recorder->begin_lookup();
-        if (m_options.mode != RenderMode::bounded) {
+        if (m_options.mode == RenderMode::enumerate ||
+            m_options.mode == RenderMode::lighttrace) {
             // Enumerate: every listed tuple with P = 1; B = 0 entries carry no light
             // (the bound is conservative), as in bounded mode where their P is 0.
             const table::CellView cell = p.table->cell(ci, cj);
@@ -179,9 +191,7 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
             continue;
         }
         std::optional<table::CellSampler> local;
-        if (!m_options.cache_cell_samplers)
-            local.emplace(p.table->cell(ci, cj), m_options.gamma);
-        const table::CellSampler& s = local ? *local : sampler(p, ci, cj);
+        const table::CellSampler& s = sampler_for(p, ci, cj, &local);
         if (s.bin_count() == 0)
             continue;
         uniforms.resize(s.bin_count());
@@ -191,9 +201,55 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
         s.draw(uniforms.data(), &selected);
         // Horvitz-Thompson: each selected tuple's contribution divided by its P_T (§4.3).
         for (const table::Selected& sel : selected)
-            sum += contribution(k, sel.tuple, x, side, stats, record) / sel.probability;
+            sum += contribution(k, sel.tuple, x, side, stats, record, mis, sel.probability) /
+                   sel.probability;
     }
     return sum;
+}
+
+const table::CellSampler& CausticEstimator::sampler_for(
+    const Prepared& p, std::uint32_t i, std::uint32_t j,
+    std::optional<table::CellSampler>* local) const {
+    if (m_options.cache_cell_samplers)
+        return sampler(p, i, j);
+    local->emplace(p.table->cell(i, j), m_options.gamma);
+    return **local;
+}
+
+CausticEstimator::TupleProbability CausticEstimator::tuple_probability(
+    std::size_t light, std::size_t receiver, std::uint32_t object, std::uint32_t triangle,
+    const Vec3& x) const {
+    TupleProbability out;
+    if (receiver >= m_by_receiver.size())
+        return out;
+    const Vec2 uv = m_scene->receivers[receiver].quad.uv_of(x);
+    if (!(uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0))
+        return out;
+    for (const std::size_t k : m_by_receiver[receiver]) {
+        const Prepared& p = m_tables[k];
+        if (p.light_index != light)
+            continue;
+        const std::optional<std::uint32_t> id = p.table->header().tuples.try_encode(object, triangle);
+        if (!id)
+            continue;  // another chain's table (R and T tuple spaces hold other objects)
+        out.table = k;
+        const geometry::CellIndex c = geometry::cell_of(uv, static_cast<int>(p.table->res()));
+        const auto ci = static_cast<std::uint32_t>(c.i), cj = static_cast<std::uint32_t>(c.j);
+        const table::CellView cell = p.table->cell(ci, cj);
+        for (std::size_t e = 0; e < cell.size(); ++e) {
+            if (cell.tuples()[e] != *id)
+                continue;
+            if (m_options.mode == RenderMode::enumerate || m_options.mode == RenderMode::lighttrace) {
+                out.probability = cell.bounds()[e] > 0.0f ? 1.0 : 0.0;
+                return out;
+            }
+            std::optional<table::CellSampler> local;
+            out.probability = sampler_for(p, ci, cj, &local).probability(e);
+            return out;
+        }
+        return out;  // not listed: the bounded side never samples it (P = 0)
+    }
+    return out;
 }
 
 }  // namespace caustics::render

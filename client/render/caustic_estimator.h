@@ -9,16 +9,26 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "client/render/integrator.h"
+#include "client/render/mis_weights.h"
 
 namespace caustics::render {
 
 // Which side of a receiver the caustic light must arrive on: the normal's side, the
 // other one, or both (the sum; two-sided receivers queried without a viewer).
 enum class ReceiverSide { front, back, both };
+
+// The camera side's MIS inputs at one receiver point (automatic mode, depth 0):
+// p_cam(x), the heuristic and N / Omega per light (mis_weights.h).
+struct BoundedMis {
+    MisHeuristic heuristic = MisHeuristic::balance;
+    double camera_density = 0.0;
+    const std::vector<double>* photons_per_sr = nullptr;
+};
 
 class CausticEstimator {
 public:
@@ -33,8 +43,22 @@ public:
     // Returns the caustic irradiance (W/m^2 per channel) at x on receiver `receiver`
     // arriving on `side`, summed over its tables; 0 for x outside the quad or a receiver
     // without tables. Thread-safe. Draws one uniform per bin from rng (bounded mode).
+    // With `mis`, each path's contribution is weighted by w_B = mis_weight(p_cam P_T,
+    // N q E_j / Omega) (automatic mode; null: weight 1).
     Spectrum irradiance(std::size_t receiver, const Vec3& x, ReceiverSide side,
-                        SampleRng& rng, IntegratorStats* stats) const;
+                        SampleRng& rng, IntegratorStats* stats,
+                        const BoundedMis* mis = nullptr) const;
+
+    // The tuple of (light, object, triangle) in the cell of x on `receiver`: its table
+    // and selection probability P_T (0 when the tuple is not listed there, has B = 0 or
+    // x lies outside the quad). Used by the photon side of automatic mode.
+    struct TupleProbability {
+        std::size_t table = 0;
+        double probability = 0.0;
+    };
+    TupleProbability tuple_probability(std::size_t light, std::size_t receiver,
+                                       std::uint32_t object, std::uint32_t triangle,
+                                       const Vec3& x) const;
 
     // Returns the contribution sum_j F_j I E_j of one tuple (P = 1) at x: every admissible
     // path of table `table_index`'s triangle `tuple`, with visibility and side rule.
@@ -49,6 +73,7 @@ private:
         const table::Table* table = nullptr;
         Vec3 light{0.0};
         Spectrum intensity{0.0};
+        std::size_t light_index = 0;
         solve::Event event = solve::Event::reflection;
         // One slot per cell (c = j * res + i), null until first use; owned here.
         std::unique_ptr<std::atomic<const table::CellSampler*>[]> samplers;
@@ -58,8 +83,14 @@ private:
                                       std::uint32_t j) const;
     // tuple_contribution, recording the solver call in m_options.solve_recorder when
     // `record` (the lookup was claimed by the recorder).
+    // With `mis`, each path is weighted by w_B for selection probability `probability`.
     Spectrum contribution(std::size_t table_index, std::uint32_t tuple, const Vec3& x,
-                          ReceiverSide side, IntegratorStats* stats, bool record) const;
+                          ReceiverSide side, IntegratorStats* stats, bool record,
+                          const BoundedMis* mis = nullptr, double probability = 1.0) const;
+    // The cell sampler of x's cell (cached, or built into *local).
+    const table::CellSampler& sampler_for(const Prepared& p, std::uint32_t i,
+                                          std::uint32_t j,
+                                          std::optional<table::CellSampler>* local) const;
 
     const scene::Scene* m_scene;
     const EmbreeScene* m_embree;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include <glm/geometric.hpp>
@@ -67,8 +68,13 @@ Result<void> check_table(const scene::Scene& scene, std::size_t k, const table::
 Result<Integrator> Integrator::create(const scene::Scene& scene, const EmbreeScene& embree,
                                       std::span<const table::Table> tables,
                                       const IntegratorOptions& options) {
-    if (options.mode == RenderMode::bounded)
+    if (options.mode == RenderMode::bounded || options.mode == RenderMode::automatic)
         CAUSTICS_TRY(table::validate(options.gamma));
+    if (options.mis.camera && options.mis.photons_per_sr.size() != scene.lights.size())
+        return fail(ErrorCode::invalid_argument,
+                    "auto mode: photons per steradian for " +
+                        std::to_string(options.mis.photons_per_sr.size()) +
+                        " light(s), the scene has " + std::to_string(scene.lights.size()));
     if (options.max_specular_depth < 0)
         return fail(ErrorCode::invalid_argument, "max_specular_depth must be >= 0");
     for (std::size_t k = 0; k < tables.size(); ++k) {
@@ -202,8 +208,17 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
         }
         if (obj.receiver_index >= 0 && s.options.mode != RenderMode::lighttrace) {
             const ReceiverSide rs = side > 0.0 ? ReceiverSide::front : ReceiverSide::back;
+            // Auto mode, directly seen x: the light tracer samples this path too, so
+            // each path gets w_B (mis_weights.h); behind a specular vertex it cannot
+            // (its splat goes straight to the eye), so the bounded side keeps weight 1.
+            std::optional<BoundedMis> mis;
+            if (s.options.mode == RenderMode::automatic && s.options.mis.camera && depth == 0)
+                mis = BoundedMis{s.options.mis.heuristic,
+                                 camera_area_density(*s.options.mis.camera, x, n),
+                                 &s.options.mis.photons_per_sr};
             const Spectrum e = s.estimator.irradiance(
-                static_cast<std::size_t>(obj.receiver_index), x, rs, rng, stats);
+                static_cast<std::size_t>(obj.receiver_index), x, rs, rng, stats,
+                mis ? &*mis : nullptr);
             const Spectrum c = beta * f * e;
             out.total += c;
             if (depth == 0)
@@ -211,6 +226,51 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
         }
         return out;
     }
+}
+
+const IntegratorOptions& Integrator::options() const { return m_state->options; }
+
+double Integrator::bounded_weight(std::size_t light, std::size_t receiver,
+                                  std::uint32_t object, std::uint32_t triangle,
+                                  const Vec3& x, double irradiance, double branch) const {
+    const State& s = *m_state;
+    if (s.options.mode != RenderMode::automatic || !s.options.mis.camera)
+        return 1.0;
+    const auto t = s.estimator.tuple_probability(light, receiver, object, triangle, x);
+    const Vec3 n = s.scene->receivers[receiver].quad.normal();
+    const double p_b = camera_area_density(*s.options.mis.camera, x, n) * t.probability;
+    const double p_l = photon_area_density(s.options.mis.photons_per_sr[light], branch,
+                                           irradiance);
+    return mis_weight(p_b, p_l, s.options.mis.heuristic);
+}
+
+double Integrator::photon_weight(const PhotonHit& hit) const {
+    const State& s = *m_state;
+    if (s.options.mode != RenderMode::automatic || !s.options.mis.camera || hit.events != 1)
+        return 1.0;  // only one-event paths have a tuple the bounded side can draw
+    const auto t = s.estimator.tuple_probability(hit.light, hit.receiver, hit.first_object,
+                                                 hit.first_triangle, hit.point);
+    if (!(t.probability > 0.0))
+        return 1.0;
+    // E_j of the photon's own path (u, v on its triangle), the quantity the camera side
+    // gets from the solver: the same function of the path (mis_weights.h).
+    const scene::Material& mat = s.scene->material_of(hit.first_object);
+    const bounds::SpecularTriangle tri =
+        bounds::specular_triangle_of(s.scene->mesh_of(hit.first_object), hit.first_triangle);
+    const Vec3 n = s.scene->receivers[hit.receiver].quad.normal();
+    const solve::Event event = mat.type == scene::MaterialType::conductor
+                                   ? solve::Event::reflection
+                                   : solve::Event::refraction;
+    const double e = solve::path_irradiance(tri, s.scene->lights[hit.light].position,
+                                            hit.first_barycentric.x, hit.first_barycentric.y,
+                                            event, mat.ior, hit.point, n);
+    if (!std::isfinite(e))
+        return 1.0;  // exactly on a fold: the camera side drops these paths
+    const double p_b = camera_area_density(*s.options.mis.camera, hit.point, n) * t.probability;
+    const double p_l =
+        photon_area_density(s.options.mis.photons_per_sr[hit.light],
+                            hit.first_branch_probability, e);
+    return mis_weight(p_l, p_b, s.options.mis.heuristic);
 }
 
 }  // namespace caustics::render

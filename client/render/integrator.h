@@ -32,6 +32,8 @@
 #include "client/render/bsdf.h"
 #include "client/render/camera.h"
 #include "client/render/embree_scene.h"
+#include "client/render/light_tracer.h"
+#include "client/render/mis_weights.h"
 #include "client/render/sample_rng.h"
 #include "common/scene/scene.h"
 #include "common/solve/specular_solve.h"
@@ -41,16 +43,21 @@
 
 namespace caustics::render {
 
-enum class RenderMode { bounded, enumerate, lighttrace };
+// automatic is `--mode auto` (the name `auto` is a C++ keyword).
+enum class RenderMode { bounded, enumerate, lighttrace, automatic };
 
 class SolveRecorder;  // client/render/solve_recorder.h
 
 struct IntegratorOptions {
     // bounded: P_T from the cell sampler; enumerate: every listed tuple with P = 1;
     // lighttrace: no caustic estimator on camera paths (the light tracer adds caustics);
-    // caustic_irradiance() then enumerates (P = 1).
+    // caustic_irradiance() then enumerates (P = 1); automatic: bounded tuple sampling
+    // and the light tracer together, weighted by MIS (mis_weights.h) at receiver points
+    // the camera sees directly, bounded alone (weight 1) behind specular vertices;
+    // caustic_irradiance() then samples as bounded (no camera, no MIS).
     RenderMode mode = RenderMode::bounded;
-    table::GammaChoice gamma;      // bounded mode only
+    table::GammaChoice gamma;      // bounded and automatic modes
+    MisOptions mis;                // automatic mode: camera, photons per sr, heuristic
     int max_specular_depth = 10;   // specular bounces along a camera path
     solve::SolveOptions solve;     // per-tuple exact path solve
     // bounded mode: keep each cell's table::CellSampler after its first use (about 24
@@ -100,6 +107,22 @@ public:
     // chains. x outside the quad gives 0. Thread-safe (const).
     Spectrum caustic_irradiance(std::size_t receiver, const Vec3& x, SampleRng& rng,
                                 IntegratorStats* stats) const;
+
+    // Automatic mode: returns the MIS weight w_L of a photon that landed at hit.point
+    // and splats to the camera of options.mis (mis_weights.h); 1 in the other modes,
+    // for paths the bounded side cannot sample (not one event, tuple not listed in the
+    // cell, P_T = 0) and without a camera. Thread-safe (const).
+    double photon_weight(const PhotonHit& hit) const;
+
+    // Automatic mode: returns the bounded side's weight w_B of the path of tuple
+    // (object, triangle) of light `light` to x on `receiver` whose geometric term is
+    // `irradiance` and branch probability `branch` (1 - F for T, 1 for R), as the
+    // camera side applies it (for tests: w_B + photon_weight = 1 on one path).
+    double bounded_weight(std::size_t light, std::size_t receiver, std::uint32_t object,
+                          std::uint32_t triangle, const Vec3& x, double irradiance,
+                          double branch) const;
+
+    const IntegratorOptions& options() const;
 
     // Implementation state (per-table cell samplers etc.) lives behind this pointer.
     struct State;

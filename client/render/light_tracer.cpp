@@ -178,6 +178,9 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
     std::uint8_t kinds[k_max_events];
     std::uint32_t objects[k_max_events];
     std::size_t events = 0;
+    std::uint32_t first_triangle = 0;
+    Vec2 first_barycentric{0.0};
+    double first_branch = 1.0;
     Vec3 origin = pl.position;
     double t_min = 0.0;
     for (;;) {
@@ -199,7 +202,13 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
                 return std::nullopt;
             if (stats)
                 ++stats->landed;
-            return PhotonHit{light, receiver, hit->point, dir, flux};
+            PhotonHit landed{light, receiver, hit->point, dir, flux};
+            landed.events = events;
+            landed.first_object = objects[0];
+            landed.first_triangle = first_triangle;
+            landed.first_barycentric = first_barycentric;
+            landed.first_branch_probability = first_branch;
+            return landed;
         }
         if (events == m_max_events)
             return std::nullopt;
@@ -225,6 +234,8 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
             if (rng.uniform() < reflectance) {
                 dir = glm::normalize(reflect(wi, nn));
             } else {
+                if (events == 0)
+                    first_branch = 1.0 - reflectance;
                 const std::optional<Vec3> refracted = refract(wi, nn, eta);
                 if (!refracted)
                     return std::nullopt;  // unreachable: F = 1 on total internal reflection
@@ -236,6 +247,10 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
         // chain: R runs over conductors, T over dielectrics (bounds::specular_objects_for).
         if (kind != event_kind_of(material.type))
             return std::nullopt;
+        if (events == 0) {
+            first_triangle = static_cast<std::uint32_t>(hit->triangle);
+            first_barycentric = hit->barycentric;
+        }
         kinds[events] = kind;
         objects[events] = static_cast<std::uint32_t>(hit->object);
         ++events;

@@ -75,6 +75,14 @@ struct PhotonHit {
     Vec3 point{0.0};           // on the receiver quad
     Vec3 direction{0.0};       // unit direction of travel at arrival
     Spectrum flux{0.0};        // Phi_0 times the Fresnel factors (W per channel)
+    // The specular events on the way and the first one's triangle, barycentrics (as
+    // Hit) and branch probability (1 for a conductor, 1 - F for a refraction): what
+    // auto mode's MIS weight needs (Integrator::photon_weight).
+    std::size_t events = 0;
+    std::uint32_t first_object = 0;
+    std::uint32_t first_triangle = 0;
+    Vec2 first_barycentric{0.0};
+    double first_branch_probability = 1.0;
 };
 
 // One light-tracing splat: the photon's contribution to pixel (x, y).

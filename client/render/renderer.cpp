@@ -144,6 +144,20 @@ Result<RenderResult> render_image(const Camera& camera, const Integrator& integr
         result.photons_per_pass = settings.photons_per_pass > 0
                                       ? settings.photons_per_pass
                                       : static_cast<std::uint64_t>(w) * h;
+    const bool weighted = light_tracer && integrator.options().mode == RenderMode::automatic;
+    if (weighted) {
+        // Auto mode: the camera side weights its paths with this N (mis_weights.h).
+        std::vector<double> omegas;
+        for (std::size_t l = 0; l < light_tracer->light_count(); ++l)
+            omegas.push_back(light_tracer->cone(l).solid_angle);
+        const IntegratorOptions& io = integrator.options();
+        if (io.mis.camera != &camera ||
+            io.mis.photons_per_sr != photons_per_steradian(result.photons_per_pass, omegas))
+            return fail(ErrorCode::invalid_argument,
+                        "auto mode: the integrator's MIS options do not match the camera "
+                        "and the " + std::to_string(result.photons_per_pass) +
+                            " photons per pass of this render");
+    }
     const std::size_t batches = photon_batch_count(light_tracer, result.photons_per_pass);
     FilmAccumulator acc(static_cast<std::size_t>(w) * h, true);
     PassProgress progress(settings, tiles.size() + batches, "render");
@@ -173,7 +187,10 @@ Result<RenderResult> render_image(const Camera& camera, const Integrator& integr
                 if (!s || s->y < rows.first || s->y >= rows.last)
                     return std::nullopt;
                 ++st.splatted;
-                return PhotonDeposit{static_cast<std::size_t>(s->y) * w + s->x, s->value};
+                // Auto mode: the photon's MIS weight w_L (1 otherwise).
+                const double weight = weighted ? integrator.photon_weight(hit) : 1.0;
+                return PhotonDeposit{static_cast<std::size_t>(s->y) * w + s->x,
+                                     s->value * weight};
             };
             photon_pass(*light_tracer, result.photons_per_pass, settings, pass, threads,
                         progress, &result.light, deposit, acc.pass, &acc.caustic_pass);

@@ -56,8 +56,8 @@ struct RenderSettings {
     std::uint64_t seed = 1;
     TileSpec tile;
     int tile_size = 16;         // square image tiles (work items) of this many pixels
-    // Photons per light per pass in lighttrace mode; 0: the image's pixel count (the
-    // cell count over all receivers for irradiance maps).
+    // Photons per light per pass with a light tracer; 0: the image's pixel count (the
+    // cell count over all receivers for irradiance maps). Auto mode: photon_budget.h.
     std::uint64_t photons_per_pass = 0;
     // Irradiance maps: per-cell points from a randomly shifted (0, 2)-sequence (true) or
     // independent uniform points (false, for tests that need i.i.d. passes).
@@ -82,11 +82,15 @@ struct RenderResult {
     double seconds = 0.0;           // wall time of the passes
     IntegratorStats integrator;
     LightTraceStats light;
-    std::uint64_t photons_per_pass = 0;  // per light; 0 unless lighttrace
+    std::uint64_t photons_per_pass = 0;  // per light; 0 without a light tracer
 };
 
-// Renders the camera image. `light_tracer` is non-null exactly in lighttrace mode: its
-// splats are added to total and caustic (camera paths then carry direct light only).
+// Renders the camera image. `light_tracer` is non-null in lighttrace mode: its splats
+// are added to total and caustic (camera paths then carry direct light only); and in
+// auto mode, where each splat is weighted by Integrator::photon_weight and the camera
+// side by w_B (mis_weights.h): the integrator's options.mis must then name `camera`'s
+// N / Omega per light for this render's photons per pass (photon_budget.h), else
+// invalid_argument. Null in auto mode: bounded alone.
 // Fails (invalid_argument) on bad settings (spp < 1, a negative budget, a bad tile).
 Result<RenderResult> render_image(const Camera& camera, const Integrator& integrator,
                                   const LightTracer* light_tracer,

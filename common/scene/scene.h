@@ -102,6 +102,8 @@ struct CausticsParams {
 
 // "render" (optional).
 struct RenderParams {
+    // caustics-render's default --mode: "auto", "bounded", "enumerate" or "lighttrace".
+    std::string mode = "auto";
     int spp = 16;            // integer >= 1
     Real gamma = 100.0;      // > 0
     std::uint64_t seed = 1;  // integer >= 0

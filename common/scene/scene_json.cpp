@@ -560,8 +560,16 @@ private:
     Result<void> parse_render(const Json& j) {
         const std::string p = "render";
         CAUSTICS_TRY(expect_object(j, p));
-        CAUSTICS_TRY(check_keys(j, p, {"spp", "gamma", "seed"}));
+        CAUSTICS_TRY(check_keys(j, p, {"mode", "spp", "gamma", "seed"}));
         RenderParams& r = m_scene.render;
+        if (const Json* v = optional(j, "mode")) {
+            const std::string mp = join(p, "mode");
+            CAUSTICS_TRY_ASSIGN(r.mode, string(*v, mp));
+            if (r.mode != "auto" && r.mode != "bounded" && r.mode != "enumerate" &&
+                r.mode != "lighttrace")
+                return error(mp, "expected \"auto\", \"bounded\", \"enumerate\" or "
+                                 "\"lighttrace\", got \"" + excerpt(r.mode) + "\"");
+        }
         if (const Json* v = optional(j, "spp")) {
             CAUSTICS_TRY_ASSIGN(const auto spp, integer(*v, join(p, "spp"), 1, 1 << 24));
             r.spp = static_cast<int>(spp);
