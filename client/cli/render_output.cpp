@@ -86,6 +86,9 @@ image::ExrAttributes render_attributes(const RenderOptions& options,
     };
     if (receiver >= 0)
         a.strings.emplace_back("receiver", std::to_string(receiver));
+    if (options.mode == render::RenderMode::automatic)  // auto mode's MIS heuristic
+        a.strings.emplace_back("mis", options.mis == render::MisHeuristic::power ? "power"
+                                                                                 : "balance");
     a.numbers = {
         {"spp", result.passes},
         {"gamma", p.gamma},

@@ -150,9 +150,9 @@ Spectrum CausticEstimator::contribution(std::size_t table_index, std::uint32_t t
             // w_B = h(p_cam P_T, N q E_j / Omega), q = 1 - F for T (the photon's branch
             // probability), 1 for R (mis_weights.h).
             const double q = p.event == solve::Event::reflection ? 1.0 : f[0];
-            const double photon = photon_area_density(
-                (*mis->photons_per_sr)[p.light_index], q, path.irradiance);
-            weight = mis_weight(mis->camera_density * probability, photon, mis->heuristic);
+            weight = bounded_path_weight(mis->heuristic, mis->camera_density, probability,
+                                         (*mis->photons_per_sr)[p.light_index], q,
+                                         path.irradiance);
         }
         sum += f * p.intensity * (path.irradiance * weight);
     }

@@ -238,10 +238,9 @@ double Integrator::bounded_weight(std::size_t light, std::size_t receiver,
         return 1.0;
     const auto t = s.estimator.tuple_probability(light, receiver, object, triangle, x);
     const Vec3 n = s.scene->receivers[receiver].quad.normal();
-    const double p_b = camera_area_density(*s.options.mis.camera, x, n) * t.probability;
-    const double p_l = photon_area_density(s.options.mis.photons_per_sr[light], branch,
-                                           irradiance);
-    return mis_weight(p_b, p_l, s.options.mis.heuristic);
+    return bounded_path_weight(s.options.mis.heuristic,
+                               camera_area_density(*s.options.mis.camera, x, n), t.probability,
+                               s.options.mis.photons_per_sr[light], branch, irradiance);
 }
 
 double Integrator::photon_weight(const PhotonHit& hit) const {
@@ -266,11 +265,10 @@ double Integrator::photon_weight(const PhotonHit& hit) const {
                                             event, mat.ior, hit.point, n);
     if (!std::isfinite(e))
         return 1.0;  // exactly on a fold: the camera side drops these paths
-    const double p_b = camera_area_density(*s.options.mis.camera, hit.point, n) * t.probability;
-    const double p_l =
-        photon_area_density(s.options.mis.photons_per_sr[hit.light],
-                            hit.first_branch_probability, e);
-    return mis_weight(p_l, p_b, s.options.mis.heuristic);
+    return photon_path_weight(s.options.mis.heuristic,
+                              camera_area_density(*s.options.mis.camera, hit.point, n),
+                              t.probability, s.options.mis.photons_per_sr[hit.light],
+                              hit.first_branch_probability, e);
 }
 
 }  // namespace caustics::render

@@ -41,6 +41,21 @@ double photon_area_density(double photons_per_sr, double branch_probability,
     return photons_per_sr * branch_probability * irradiance;
 }
 
+double bounded_path_weight(MisHeuristic heuristic, double camera_density, double probability,
+                           double photons_per_sr, double branch_probability,
+                           double irradiance) {
+    return mis_weight(camera_density * probability,
+                      photon_area_density(photons_per_sr, branch_probability, irradiance),
+                      heuristic);
+}
+
+double photon_path_weight(MisHeuristic heuristic, double camera_density, double probability,
+                          double photons_per_sr, double branch_probability,
+                          double irradiance) {
+    return mis_weight(photon_area_density(photons_per_sr, branch_probability, irradiance),
+                      camera_density * probability, heuristic);
+}
+
 std::vector<double> photons_per_steradian(std::uint64_t photons,
                                           const std::vector<double>& solid_angles) {
     std::vector<double> out;

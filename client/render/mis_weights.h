@@ -60,6 +60,15 @@ double camera_area_density(const Camera& camera, const Vec3& x, const Vec3& norm
 double photon_area_density(double photons_per_sr, double branch_probability,
                            double irradiance);
 
+// Returns w_B of one path: mis_weight(p_cam P_T, N/Omega q E) (the camera side).
+double bounded_path_weight(MisHeuristic heuristic, double camera_density, double probability,
+                           double photons_per_sr, double branch_probability,
+                           double irradiance);
+// Returns w_L of one path: mis_weight(N/Omega q E, p_cam P_T) (the photon side).
+double photon_path_weight(MisHeuristic heuristic, double camera_density, double probability,
+                          double photons_per_sr, double branch_probability,
+                          double irradiance);
+
 // What auto mode's camera side needs to weight its paths (IntegratorOptions::mis).
 struct MisOptions {
     MisHeuristic heuristic = MisHeuristic::balance;

@@ -97,7 +97,7 @@ expect_ok() {  # NAME
 }
 
 # ---- 1. bounded render and its provenance ---------------------------------------------
-run bounded scene.json --out bounded.exr -q --threads 2
+run bounded scene.json --out bounded.exr -q --threads 2 --mode bounded
 expect_ok bounded
 expect_attr bounded.exr mode bounded
 expect_attr bounded.exr spp 2
@@ -121,10 +121,10 @@ awk -v m="$(diff_field bounded.exr bounded.exr 4 --layer caustic)" 'BEGIN { exit
 [[ $(diff_field bounded.exr bounded.exr 6) == 2304 ]] && pass || fail "image is not 32 x 24"
 
 # ---- 2. determinism: same run, other thread count, other seed --------------------------
-run again scene.json --out again.exr -q --threads 1
+run again scene.json --out again.exr -q --threads 1 --mode bounded
 expect_ok again
 [[ $(diff_field again.exr bounded.exr 3) == 0 ]] && pass || fail "1 vs 2 threads differ"
-run seed9 scene.json --out seed9.exr -q --seed 9
+run seed9 scene.json --out seed9.exr -q --seed 9 --mode bounded
 expect_ok seed9
 expect_attr seed9.exr seed 9
 [[ $(diff_field seed9.exr bounded.exr 3) != 0 ]] && pass || fail "--seed 9 gave the same image"
@@ -143,10 +143,42 @@ expect_attr lighttrace.exr photons_per_pass 5000
 awk -v m="$(diff_field lighttrace.exr lighttrace.exr 4 --layer caustic)" \
     'BEGIN { exit !(m > 0) }' && pass || fail "lighttrace caustic AOV is black"
 
+# ---- 3b. auto (the default mode): MIS of bounded and light tracing ----------------------
+run auto scene.json --out auto.exr -q --threads 2
+expect_ok auto
+expect_attr auto.exr mode auto
+expect_attr auto.exr mis balance
+expect_attr auto.exr gamma 50
+awk -v n="$(attr auto.exr photons_per_pass)" 'BEGIN { exit !(n > 0) }' && pass ||
+    fail "auto traced no photons"
+awk -v m="$(diff_field auto.exr auto.exr 4 --layer caustic)" 'BEGIN { exit !(m > 0) }' &&
+    pass || fail "auto caustic AOV is black"
+run auto1 scene.json --out auto1.exr -q --threads 1 --mode auto
+[[ $(diff_field auto1.exr auto.exr 3) == 0 ]] && pass || fail "auto: 1 vs 2 threads differ"
+run autopower scene.json --out autopower.exr -q --mis power --photons 300
+expect_attr autopower.exr mis power
+expect_attr autopower.exr photons_per_pass 300
+sum=0
+for i in 0 1; do
+    run autotile$i scene.json --out autotile$i.exr -q --tile $i/2
+    sum=$(awk -v s="$sum" -v m="$(diff_field autotile$i.exr auto.exr 4)" 'BEGIN { print s + m }')
+done
+whole=$(diff_field auto.exr auto.exr 4)
+awk -v s="$sum" -v w="$whole" 'BEGIN { d = s - w; exit !(d * d <= 1e-10 * w * w) }' && pass ||
+    fail "auto tile means sum to $sum, the whole image's mean is $whole"
+# The scene's render.mode is the default --mode; --mode overrides it.
+sed 's/"render": {/"render": {"mode": "bounded", /' scene.json >scene_bounded.json
+run scenemode scene_bounded.json --out scenemode.exr -q --threads 2
+expect_attr scenemode.exr mode bounded
+[[ $(diff_field scenemode.exr bounded.exr 3) == 0 ]] && pass ||
+    fail "render.mode bounded differs from --mode bounded"
+run scenemode2 scene_bounded.json --out scenemode2.exr -q --mode enumerate --spp 1
+expect_attr scenemode2.exr mode enumerate
+
 # ---- 4. tiles: rows recorded, parts add up to the whole image --------------------------
 sum=0
 for i in 0 1 2; do
-    run tile$i scene.json --out tile$i.exr -q --tile $i/3
+    run tile$i scene.json --out tile$i.exr -q --tile $i/3 --mode bounded
     expect_ok tile$i
     expect_attr tile$i.exr tile $i/3
     expect_attr tile$i.exr tile_first_row $((i * 8))
@@ -181,7 +213,7 @@ expect_ok budget
 spp=$(attr budget.exr spp)
 ((spp >= 1 && spp <= 50)) && pass || fail "time budget: spp $spp"
 expect_attr budget.exr time_budget 0.20000000000000001
-run verbose scene.json --out verbose.exr --stats
+run verbose scene.json --out verbose.exr --stats --mode bounded
 expect_ok verbose
 grep -q '^rendered 2 spp in .* (bounded, gamma fixed 50); precompute' verbose.out && pass ||
     fail "summary line missing"
@@ -217,8 +249,11 @@ bad spp0 2 '--spp expects an integer' scene.json --out bad.exr --spp 0
 # --threads: one rule in caustics-render, caustics-bounds and caustics-server.
 bad threads0 2 "--threads expects an integer in \[1, 4096\], got '0'" scene.json \
     --out bad.exr --threads 0
-bad mode 2 "--mode expects bounded, enumerate or lighttrace, got 'fast'" scene.json \
+bad mode 2 "--mode expects auto, bounded, enumerate or lighttrace, got 'fast'" scene.json \
     --out bad.exr --mode fast
+sed 's/"render": {/"render": {"mode": "fast", /' scene.json >scene_badmode.json
+bad scene_badmode 1 'render.mode: expected "auto", "bounded", "enumerate" or "lighttrace", got "fast"' \
+    scene_badmode.json --out bad.exr -q
 bad tile_range 2 "--tile expects I/N with 0 <= I < N <= 999999999, got '3/3'" scene.json --out bad.exr \
     --tile 3/3
 bad tile_text 2 "--tile expects I/N" scene.json --out bad.exr --tile half

@@ -15,3 +15,8 @@ target_link_libraries(unit_integrator_tests PRIVATE caustics_render caustics_tes
 # camera splat weight) and the renderer's modes against each other.
 caustics_add_unit_test(unit_render_driver_tests light_tracer_test.cpp renderer_test.cpp)
 target_link_libraries(unit_render_driver_tests PRIVATE caustics_render caustics_test_support)
+
+# --mode auto (issue 11): MIS weights of one path sum to 1, auto against enumerate and the
+# light tracer, bounded alone behind specular vertices.
+caustics_add_unit_test(unit_auto_mode_tests auto_mode_test.cpp auto_mode_specular_test.cpp)
+target_link_libraries(unit_auto_mode_tests PRIVATE caustics_render caustics_test_support)
