@@ -10,7 +10,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-COLORS = {"bounded": "tab:blue", "enumerate": "tab:orange", "lighttrace": "tab:green"}
+COLORS = {"bounded": "tab:blue", "enumerate": "tab:orange", "lighttrace": "tab:green",
+          "auto": "tab:red"}
 
 
 def read(path):

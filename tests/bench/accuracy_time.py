@@ -5,8 +5,8 @@
 Drives the real tools (caustics-render, caustics-bounds-bench, caustics-imgdiff) on one
 scene and writes CSV files plus PNG plots into --out:
 
-  convergence.csv/.png  relMSE vs render time for bounded, enumerate and lighttrace
-                        (equal-time points; spread over seeds)
+  convergence.csv/.png  relMSE vs render time for bounded, enumerate, lighttrace and
+                        auto (equal-time points; spread over seeds; --modes picks)
   gamma.csv/.png        relMSE vs gamma at a fixed time budget
   bounds.csv/.png       precompute time vs bound tightness (median, p99 of bound/true),
                         entries, table bytes and the resulting render error, for sweeps of
@@ -30,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-MODES = ("bounded", "enumerate", "lighttrace")
+MODES = ("bounded", "enumerate", "lighttrace", "auto")
 BENCH_COLUMNS = ("scene", "mode", "threads", "seconds", "ms_per_triangle",
                  "nodes_per_triangle", "us_per_node", "entries", "median", "p99",
                  "samples", "unbounded", "missing", "triangles")
@@ -185,9 +185,12 @@ def errors(tools, out, ref):
             "reference_noise": full[6]}
 
 
-def convergence(tools, scene, ref, work, budgets, seeds):
+def convergence(tools, scene, ref, work, budgets, seeds, modes=MODES, lt_ref=None):
+    """Equal-time renders of each mode; with lt_ref (a long lighttrace render), the
+    caustic AOV's relMSE against it too (relmse_caustic_lt: a reference without the
+    enumerate reference's noise on the directly seen caustic)."""
     rows = []
-    for mode in MODES:
+    for mode in modes:
         for budget in budgets:
             for seed in seeds:
                 out = work / f"conv_{mode}_{budget}_{seed}.exr"
@@ -197,6 +200,8 @@ def convergence(tools, scene, ref, work, budgets, seeds):
                              "render_s": attr(attrs, "render_seconds"),
                              "precompute_s": attr(attrs, "precompute_seconds"),
                              **errors(tools, out, ref)})
+                if lt_ref is not None:
+                    rows[-1]["relmse_caustic_lt"] = tools.relmse(out, lt_ref, layer="caustic")[0]
                 print(f"  {mode:10s} {budget:6g} s seed {seed}: relMSE "
                       f"{rows[-1]['relmse']:.4g} (caustic {rows[-1]['relmse_caustic']:.4g})",
                       flush=True)
@@ -277,6 +282,11 @@ def main():
     parser.add_argument("--budgets", default="2,5,10,30", help="seconds, comma separated")
     parser.add_argument("--seeds", type=int, default=3)
     parser.add_argument("--only", default="convergence,gamma,bounds,scaling")
+    parser.add_argument("--modes", default=",".join(MODES),
+                        help="convergence: modes, comma separated (default all four)")
+    parser.add_argument("--lighttrace-ref-seconds", type=float, default=0,
+                        help="convergence: also a lighttrace reference of this length for "
+                             "the caustic AOV (relmse_caustic_lt; 0: none)")
     parser.add_argument("--size", default=None, help="image size WxH (default: the scene's)")
     parser.add_argument("--mesh", default=None, help="replace the scene's specular mesh")
     parser.add_argument("--quick", action="store_true", help="tiny CI smoke version")
@@ -314,7 +324,17 @@ def main():
     tools.render(scene, ref, "enumerate", 1000, budget=args.ref_seconds)
     if "convergence" in only:
         print("convergence:", flush=True)
-        write_csv(out / "convergence.csv", convergence(tools, scene, ref, work, budgets, seeds))
+        modes = tuple(args.modes.split(","))
+        for m in modes:
+            if m not in MODES:
+                sys.exit(f"accuracy_time.py: --modes: unknown mode '{m}'")
+        lt_ref = None
+        if args.lighttrace_ref_seconds > 0:
+            print(f"caustic reference: lighttrace, {args.lighttrace_ref_seconds:g} s", flush=True)
+            lt_ref = work / "reference_lighttrace.exr"
+            tools.render(scene, lt_ref, "lighttrace", 2000, budget=args.lighttrace_ref_seconds)
+        write_csv(out / "convergence.csv",
+                  convergence(tools, scene, ref, work, budgets, seeds, modes, lt_ref))
     if "gamma" in only:
         print("gamma sweep:", flush=True)
         write_csv(out / "gamma.csv",
