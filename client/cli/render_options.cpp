@@ -64,11 +64,11 @@ Options for scripting or debugging:
   --require-server     fail when the cache service cannot deliver the tables, instead of
                        computing them in-process (same result, not cached)
   --exposure EV        preview exposure in stops (default 0)
-  --photons N          photons per light per pass of lighttrace and auto mode, 1 to
-                       17592186044416 (2^44: the photon streams' index; memory stays
-                       bounded, the photons are traced in chunks of 4M) (default:
+  --photons N          photons per light per pass (lighttrace and auto mode),
+                       1 to 17592186044416 (2^44: the photon streams' index; memory
+                       stays bounded, the photons are traced in chunks of 4M) (default:
                        lighttrace one per pixel, or per cell for --irradiance-map;
-                       auto 4 per pixel that sees a receiver directly, 0 if none:
+                       auto 16 per pixel that sees a receiver directly, 0 if none:
                        client/render/photon_budget.h; auto --irradiance-map traces none)
   --max-specular-depth N  specular bounces along camera paths, 0 to 1000 (default 10)
   --stats              print estimator and light-tracer counters

@@ -26,7 +26,7 @@
 namespace caustics::render {
 
 // Photons per pass per pixel that sees a covered receiver directly (see the header).
-inline constexpr double k_auto_photons_per_seen_pixel = 4.0;
+inline constexpr double k_auto_photons_per_seen_pixel = 16.0;
 
 // What the pilot saw.
 struct PilotView {
