@@ -8,10 +8,10 @@
 //   N = round(k * n_seen),   k = k_auto_photons_per_seen_pixel,
 //
 // and N = 0 (bounded alone) when no pixel sees such a receiver: the light tracer only
-// helps caustics the camera sees directly. The per-pixel factor k is the measured
-// equal-time optimum on plane1k (docs/PERFORMANCE.md, "auto mode"); the balance point
-// of the two techniques, where N / Omega = gamma p_cam (mis_weights.h), is reported
-// with it. --photons N overrides the budget.
+// helps caustics the camera sees directly. k = 16 is the measured equal-time choice
+// (RGB relMSE) on plane1k and examples/mixed among k = 1, 4, 16, 64 (docs/PERFORMANCE.md,
+// "Auto mode"); the balance point of the two techniques, where N / Omega = gamma p_cam
+// (mis_weights.h), is reported with it. --photons N overrides the budget.
 #pragma once
 
 #include <cstddef>
