@@ -73,7 +73,8 @@ check "failed store: image written" test -s s1.exr
 check "failed store: the table was computed" grep -q '0 cached, 1 computed' s1.out
 check "failed store: a warning names the failure" \
     grep -q 'warning: table .*storing the table failed.*test refuses payloads.*not cached' s1.err
-check "failed store: no table row left" test "$(sqlite3 refuse.db 'SELECT count(*) FROM tables')" = 0
+check "failed store: no table row left" \
+    test "$(sqlite3 refuse.db 'SELECT count(*) FROM tables')" = 0
 sqlite3 refuse.db "DROP TRIGGER refuse"
 "$render" a.json --out s2.exr --cache-db "$tmp/refuse.db" --threads 2 >s2.out 2>s2.err
 check "after a failed store the next render computes and stores" \

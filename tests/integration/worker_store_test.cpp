@@ -141,8 +141,9 @@ TEST(WorkerStore, AFailedStoreIsReportedTheTableKeptAndTheFileLeftWithoutIt) {
     }
     {
         RawDb raw(db);  // the payload insert fails inside put_table's transaction
-        raw.exec("CREATE TRIGGER refuse_payloads BEFORE INSERT ON payloads BEGIN "
-                 "SELECT RAISE(ABORT, 'test refuses payloads'); END");
+        raw.exec(
+            "CREATE TRIGGER refuse_payloads BEFORE INSERT ON payloads BEGIN "
+            "SELECT RAISE(ABORT, 'test refuses payloads'); END");
     }
     auto service = EmbeddedService::start(options);
     ASSERT_TRUE(service.has_value()) << service.error().message;
