@@ -38,6 +38,22 @@ std::string summarize_scene(const scene::Scene& s) {
                light.position.x, light.position.y, light.position.z, light.intensity.x,
                light.intensity.y, light.intensity.z);
     }
+    if (!s.area_lights.empty())
+        append(out, "area lights: %zu (caustics solved over all triangles, P = 1: no "
+                    "area-light bounds yet)\n", s.area_lights.size());
+    for (std::size_t l = 0; l < s.area_lights.size(); ++l) {
+        const auto& a = s.area_lights[l];
+        if (a.shape == scene::AreaLightShape::quad)
+            append(out, "  area light %zu: quad at (%g, %g, %g), edges (%g, %g, %g) (%g, %g, "
+                        "%g), radiance (%g, %g, %g) W/(m^2 sr)\n", l, a.quad.origin.x,
+                   a.quad.origin.y, a.quad.origin.z, a.quad.edge_u.x, a.quad.edge_u.y,
+                   a.quad.edge_u.z, a.quad.edge_v.x, a.quad.edge_v.y, a.quad.edge_v.z,
+                   a.radiance.x, a.radiance.y, a.radiance.z);
+        else
+            append(out, "  area light %zu: sphere at (%g, %g, %g), radius %g, radiance (%g, "
+                        "%g, %g) W/(m^2 sr)\n", l, a.center.x, a.center.y, a.center.z,
+                   a.radius, a.radiance.x, a.radiance.y, a.radiance.z);
+    }
     append(out, "objects: %zu\n", s.objects.size());
     for (std::size_t o = 0; o < s.objects.size(); ++o) {
         const auto& object = s.objects[o];

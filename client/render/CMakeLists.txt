@@ -3,7 +3,8 @@
 # pinhole camera, specular BSDFs, the camera-side integrator and the caustic estimator,
 # and the render driver (light tracer, film and passes) that caustics-render runs.
 add_library(caustics_render STATIC embree_scene.cpp camera.cpp bsdf.cpp
-  integrator.cpp caustic_estimator.cpp light_tracer.cpp renderer.cpp renderer_maps.cpp)
+  integrator.cpp caustic_estimator.cpp light_tracer.cpp renderer.cpp renderer_maps.cpp
+  area_light.cpp area_caustics.cpp area_lighting.cpp)
 target_link_libraries(caustics_render
   PUBLIC caustics_common
   PRIVATE embree caustics_warnings)

@@ -11,6 +11,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "client/render/area_caustics.h"
+#include "client/render/area_light.h"
+#include "client/render/area_lighting.h"
 #include "client/render/caustic_estimator.h"
 
 namespace caustics::render {
@@ -20,6 +23,7 @@ struct Integrator::State {
     const EmbreeScene* embree = nullptr;
     IntegratorOptions options;
     CausticEstimator estimator;
+    AreaCausticEstimator area;  // caustics of area lights (area_caustics.h)
 };
 
 namespace {
@@ -83,7 +87,8 @@ Result<Integrator> Integrator::create(const scene::Scene& scene, const EmbreeSce
         }
     }
     auto state = std::unique_ptr<State>(
-        new State{&scene, &embree, options, CausticEstimator(scene, embree, tables, options)});
+        new State{&scene, &embree, options, CausticEstimator(scene, embree, tables, options),
+                  AreaCausticEstimator(scene, embree, options.solve)});
     return Integrator(std::move(state));
 }
 
@@ -99,7 +104,8 @@ Spectrum Integrator::caustic_irradiance(std::size_t receiver, const Vec3& x, Sam
         return Spectrum(0.0);
     const ReceiverSide side =
         s.scene->receivers[receiver].two_sided ? ReceiverSide::both : ReceiverSide::front;
-    return s.estimator.irradiance(receiver, x, side, rng, stats);
+    return s.estimator.irradiance(receiver, x, side, rng, stats) +
+           s.area.irradiance(receiver, x, side, rng, stats);
 }
 
 namespace {
@@ -162,6 +168,14 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
     double t_min = 0.0;
     for (int depth = 0;; ++depth) {
         const auto hit = s.embree->intersect(origin, dir, t_min, std::numeric_limits<double>::infinity());
+        // An emitter in front of the surface (or of nothing) ends the path with its
+        // radiance; only before the first diffuse vertex (area_lighting.h: no double
+        // counting). Emitters are no Embree geometry and occlude nothing else.
+        if (const auto e = nearest_emitter(sc, origin, dir, t_min,
+                                           hit ? hit->t : std::numeric_limits<double>::infinity())) {
+            out.total += beta * sc.area_lights[e->light].radiance;
+            return out;
+        }
         if (!hit)
             return out;
         const scene::Object& obj = sc.objects[hit->object];
@@ -200,10 +214,13 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
                 continue;
             out.total += beta * f * light.intensity * (std::fabs(cos_l) / d2);
         }
+        if (!sc.area_lights.empty())  // soft shadows: one light sample per area light
+            out.total += beta * f * area_direct_irradiance(sc, *s.embree, x, n, side, rng);
         if (obj.receiver_index >= 0 && s.options.mode != RenderMode::lighttrace) {
             const ReceiverSide rs = side > 0.0 ? ReceiverSide::front : ReceiverSide::back;
-            const Spectrum e = s.estimator.irradiance(
-                static_cast<std::size_t>(obj.receiver_index), x, rs, rng, stats);
+            const auto r = static_cast<std::size_t>(obj.receiver_index);
+            const Spectrum e = s.estimator.irradiance(r, x, rs, rng, stats) +
+                               s.area.irradiance(r, x, rs, rng, stats);
             const Spectrum c = beta * f * e;
             out.total += c;
             if (depth == 0)

@@ -8,6 +8,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "client/render/area_caustics.h"
+#include "client/render/area_light.h"
 #include "common/bounds/table_plan.h"
 #include "common/geometry/mesh.h"
 
@@ -31,7 +33,37 @@ void orthonormal_basis(const Vec3& n, Vec3* s, Vec3* t) {
     *t = Vec3(b, sign + n.y * n.y * a, -n.y);
 }
 
+// Uniform direction in the cone: cos(theta) = 1 - xi1 (1 - cos_max), phi = 2 pi xi2.
+Vec3 sample_cone(const EmissionCone& cone, SampleRng& rng) {
+    const double xi1 = rng.uniform(), xi2 = rng.uniform();
+    const double cos_t = 1.0 - xi1 * (1.0 - cone.cos_max);
+    const double sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
+    const double phi = 2.0 * std::numbers::pi * xi2;
+    Vec3 s, t;
+    orthonormal_basis(cone.axis, &s, &t);
+    return glm::normalize(cos_t * cone.axis + sin_t * (std::cos(phi) * s +
+                                                        std::sin(phi) * t));
+}
+
 }  // namespace
+
+EmissionCone cone_towards(const Vec3& from, const BoundingSphere& sphere) {
+    EmissionCone cone;
+    const Vec3 to_centre = sphere.centre - from;
+    const double dist = glm::length(to_centre);
+    const double radius = sphere.radius;
+    if (dist <= radius * (1.0 + 1e-9)) {
+        cone.cos_max = -1.0;  // inside the sphere: emit everywhere
+        cone.solid_angle = 4.0 * std::numbers::pi;
+        return cone;
+    }
+    const double sin2 = (radius / dist) * (radius / dist);
+    cone.axis = to_centre / dist;
+    cone.cos_max = std::sqrt(1.0 - sin2);
+    // 1 - cos_max = sin^2 / (1 + cos_max), without cancellation for small cones.
+    cone.solid_angle = 2.0 * std::numbers::pi * sin2 / (1.0 + cone.cos_max);
+    return cone;
+}
 
 std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables) {
     std::vector<CoveredChain> out;
@@ -55,6 +87,11 @@ std::vector<CoveredChain> covered_chains(const scene::Scene& scene) {
             c.objects.push_back(o.object_id);
         out.push_back(std::move(c));
     }
+    // Area lights have no tables; their chains are the same chains, light index after
+    // the point lights.
+    for (const AreaChain& a : area_chains(scene))
+        out.push_back(CoveredChain{a.chain, scene.lights.size() + a.light, a.receiver,
+                                   a.objects});
     return out;
 }
 
@@ -63,10 +100,12 @@ Result<LightTracer> LightTracer::create(const scene::Scene& scene, const EmbreeS
     LightTracer lt;
     lt.m_scene = &scene;
     lt.m_embree = &embree;
-    std::vector<geometry::Aabb> boxes(scene.lights.size());
+    // Lights: the point lights, then the area lights (light_tracer.h).
+    const std::size_t total_lights = scene.lights.size() + scene.area_lights.size();
+    std::vector<geometry::Aabb> boxes(total_lights);
     for (CoveredChain& c : covered) {
         const std::string_view name = scene::chain_name(c.chain);
-        if (c.light >= scene.lights.size() || c.receiver >= scene.receivers.size())
+        if (c.light >= total_lights || c.receiver >= scene.receivers.size())
             return fail(ErrorCode::invalid_argument,
                         "light tracer: chain " + std::string(name) + " names light " +
                             std::to_string(c.light) + " / receiver " +
@@ -95,27 +134,19 @@ Result<LightTracer> LightTracer::create(const scene::Scene& scene, const EmbreeS
         return fail(ErrorCode::internal, "light tracer: chain longer than two events");
     lt.m_covered = std::move(covered);
     lt.m_cones.resize(scene.lights.size());
-    for (std::size_t l = 0; l < scene.lights.size(); ++l) {
+    lt.m_spheres.resize(total_lights);
+    for (std::size_t l = 0; l < total_lights; ++l) {
         const geometry::Aabb& b = boxes[l];
         if (b.empty)
             continue;
         // Bounding sphere of the box, widened by a relative 1e-9 (and 1e-12 absolute) so
         // rounding cannot shave a grazing direction off the cone.
-        const Vec3 centre = 0.5 * (b.lower + b.upper);
-        const double radius = 0.5 * glm::length(b.upper - b.lower) * (1.0 + 1e-9) + 1e-12;
-        const Vec3 to_centre = centre - scene.lights[l].position;
-        const double dist = glm::length(to_centre);
-        EmissionCone& cone = lt.m_cones[l];
-        if (dist <= radius * (1.0 + 1e-9)) {
-            cone.cos_max = -1.0;  // light inside the sphere: emit everywhere
-            cone.solid_angle = 4.0 * std::numbers::pi;
-            continue;
-        }
-        const double sin2 = (radius / dist) * (radius / dist);
-        cone.axis = to_centre / dist;
-        cone.cos_max = std::sqrt(1.0 - sin2);
-        // 1 - cos_max = sin^2 / (1 + cos_max), without cancellation for small cones.
-        cone.solid_angle = 2.0 * std::numbers::pi * sin2 / (1.0 + cone.cos_max);
+        BoundingSphere& sphere = lt.m_spheres[l];
+        sphere.centre = 0.5 * (b.lower + b.upper);
+        sphere.radius = 0.5 * glm::length(b.upper - b.lower) * (1.0 + 1e-9) + 1e-12;
+        sphere.used = true;
+        if (l < scene.lights.size())
+            lt.m_cones[l] = cone_towards(scene.lights[l].position, sphere);
     }
     return lt;
 }
@@ -157,28 +188,38 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
                                                    std::uint64_t photon_count,
                                                    SampleRng& rng,
                                                    LightTraceStats* stats) const {
-    const EmissionCone& cone = m_cones[light];
-    if (!(cone.solid_angle > 0.0) || photon_count == 0)
+    if (!emits(light) || photon_count == 0)
         return std::nullopt;
     if (stats)
         ++stats->emitted;
-    // Uniform direction in the cone: cos(theta) = 1 - xi1 (1 - cos_max), phi = 2 pi xi2.
-    const double xi1 = rng.uniform(), xi2 = rng.uniform();
-    const double cos_t = 1.0 - xi1 * (1.0 - cone.cos_max);
-    const double sin_t = std::sqrt(std::max(0.0, 1.0 - cos_t * cos_t));
-    const double phi = 2.0 * std::numbers::pi * xi2;
-    Vec3 s, t;
-    orthonormal_basis(cone.axis, &s, &t);
-    Vec3 dir = glm::normalize(cos_t * cone.axis + sin_t * (std::cos(phi) * s +
-                                                            std::sin(phi) * t));
-    const scene::PointLight& pl = m_scene->lights[light];
-    // Phi_0 = I Omega / N (see the header).
-    Spectrum flux = pl.intensity * (cone.solid_angle / static_cast<double>(photon_count));
+    Vec3 origin(0.0), dir(0.0);
+    Spectrum flux(0.0);
+    if (light < m_cones.size()) {
+        const EmissionCone& cone = m_cones[light];
+        origin = m_scene->lights[light].position;
+        dir = sample_cone(cone, rng);
+        // Phi_0 = I Omega / N (see the header).
+        flux = m_scene->lights[light].intensity *
+               (cone.solid_angle / static_cast<double>(photon_count));
+    } else {
+        // Area light: y uniform by area, then a direction uniform in the cone from y
+        // around the sphere; Phi_0 = L cos_l A Omega(y) / N (see the header).
+        const scene::AreaLight& al = m_scene->area_lights[light - m_cones.size()];
+        const double xi1 = rng.uniform(), xi2 = rng.uniform();
+        const AreaLightSample y = sample_area_light(al, xi1, xi2);
+        const EmissionCone cone = cone_towards(y.point, m_spheres[light]);
+        origin = y.point;
+        dir = sample_cone(cone, rng);
+        const double cos_l = emission_cosine(y, dir);
+        if (!(cos_l > 0.0))
+            return std::nullopt;
+        flux = al.radiance *
+               (cos_l * y.area * cone.solid_angle / static_cast<double>(photon_count));
+    }
 
     std::uint8_t kinds[k_max_events];
     std::uint32_t objects[k_max_events];
     std::size_t events = 0;
-    Vec3 origin = pl.position;
     double t_min = 0.0;
     for (;;) {
         const std::optional<Hit> hit =

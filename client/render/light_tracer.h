@@ -14,6 +14,14 @@
 // so that E[sum_k Phi_k 1(x_k in A)] = int_A E dA for every receiver area A: the photons
 // estimate the caustic irradiance E (ALGORITHM-render §6.3: E = F I dw_L / dA_x).
 //
+// Area lights (scene.h AreaLight) have light indices after the point lights: light
+// lights.size() + a is Scene::area_lights[a]. Their photons start at a point y uniform by
+// area (pdf 1 / A, area_light.h) in a direction uniform over the cone from y around the
+// same bounding sphere (pdf 1 / Omega(y); the whole sphere when y is inside it), with
+//   Phi_0 = L cos_l A Omega(y) / N,  cos_l = n_y . w (a photon with cos_l <= 0 is dropped),
+// the estimate L cos_l dA dw / (N pdf) of the flux emitted, restricted to the directions
+// that can reach a first specular event. Point-light photons are unchanged.
+//
 // Events (the same admissibility as solve::solve_paths, so every mode counts the same
 // paths): a conductor hit needs the light on the shading-normal side, d . n < 0, and
 // (g . -d)(g . n) > 0 (g the geometric normal); the photon reflects about the
@@ -68,6 +76,17 @@ struct EmissionCone {
     double solid_angle = 0.0;  // Omega; 0: this light has no covered chain (no photons)
 };
 
+// A sphere around the specular objects a light's covered chains can start at.
+struct BoundingSphere {
+    Vec3 centre{0.0};
+    double radius = 0.0;
+    bool used = false;  // false: the light has no covered chain (no photons)
+};
+
+// Returns the cone of directions from `from` around `sphere` (the whole sphere of
+// directions when `from` is inside it, widened by a relative 1e-9).
+EmissionCone cone_towards(const Vec3& from, const BoundingSphere& sphere);
+
 // A photon that arrived at a receiver after a covered chain.
 struct PhotonHit {
     std::size_t light = 0;
@@ -98,10 +117,16 @@ public:
     static Result<LightTracer> create(const scene::Scene& scene, const EmbreeScene& embree,
                                       std::vector<CoveredChain> covered);
 
-    // Returns the cone photons of `light` are emitted in (solid_angle 0: none).
+    // Returns the cone photons of point light `light` are emitted in (solid_angle 0:
+    // none). Requires light < the scene's point-light count.
     const EmissionCone& cone(std::size_t light) const { return m_cones[light]; }
-    // Returns the number of lights (cones).
-    std::size_t light_count() const { return m_cones.size(); }
+    // Returns the number of lights: point lights, then area lights.
+    std::size_t light_count() const { return m_spheres.size(); }
+    // True when light `light` emits photons (it has a covered chain).
+    bool emits(std::size_t light) const {
+        return m_spheres[light].used &&
+               (light >= m_cones.size() || m_cones[light].solid_angle > 0.0);
+    }
 
     // Traces one photon of `light`, one of `photon_count` emitted in this pass (its
     // starting flux is I Omega / photon_count). Returns where it lands on a receiver
@@ -127,7 +152,8 @@ private:
     const scene::Scene* m_scene = nullptr;
     const EmbreeScene* m_embree = nullptr;
     std::vector<CoveredChain> m_covered;
-    std::vector<EmissionCone> m_cones;  // per light
+    std::vector<EmissionCone> m_cones;      // per point light
+    std::vector<BoundingSphere> m_spheres;  // per light (point lights, then area lights)
     std::size_t m_max_events = 0;       // longest covered chain
 };
 

@@ -113,7 +113,7 @@ std::size_t photon_batch_count(const LightTracer* lt, std::uint64_t photons) {
         return 0;
     std::size_t lights = 0;
     for (std::size_t l = 0; l < lt->light_count(); ++l)
-        lights += lt->cone(l).solid_angle > 0.0 ? 1 : 0;
+        lights += lt->emits(l) ? 1 : 0;
     return lights * static_cast<std::size_t>((photons + k_photon_batch - 1) / k_photon_batch);
 }
 

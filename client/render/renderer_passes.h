@@ -111,7 +111,7 @@ void photon_pass(const LightTracer& lt, std::uint64_t photons,
                  std::vector<double>* second_buffer) {
     std::vector<std::size_t> lights;  // the lights with a covered chain
     for (std::size_t l = 0; l < lt.light_count(); ++l)
-        if (lt.cone(l).solid_angle > 0.0)
+        if (lt.emits(l))
             lights.push_back(l);
     const std::uint64_t per_light = (photons + k_photon_batch - 1) / k_photon_batch;
     const std::uint64_t total = per_light * lights.size();

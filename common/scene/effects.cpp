@@ -233,7 +233,7 @@ std::string self_tt_reason(const geometry::Mesh& mesh) {
 EffectAnalysis analyze_effects(const Scene& scene) {
     std::map<Chain, std::string> reasons;
     std::vector<std::string> notes;
-    if (scene.lights.empty()) {
+    if (scene.lights.empty() && scene.area_lights.empty()) {
         notes.push_back("no light: no caustics");
         return assemble({}, notes, true);
     }

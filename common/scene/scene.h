@@ -47,6 +47,20 @@ struct PointLight {
     Vec3 intensity{0.0};
 };
 
+// "lights": {"type": "quad", "origin": [3], "edge_u": [3], "edge_v": [3], "radiance": [3]}
+// (one-sided: emits on the side of edge_u x edge_v) or {"type": "sphere", "center": [3],
+// "radius": > 0, "radiance": [3]} (emits outwards from its whole surface). Radiance is
+// uniform, W/(m^2 sr) per channel. Area lights are not geometry of the Embree scene: they
+// occlude nothing (as point lights); camera paths see them (client/render/area_light.h).
+enum class AreaLightShape { quad, sphere };
+struct AreaLight {
+    AreaLightShape shape = AreaLightShape::quad;
+    geometry::Receiver quad;  // shape == quad: origin + s edge_u + t edge_v, s, t in [0, 1]
+    Vec3 center{0.0};         // shape == sphere
+    Real radius = 0.0;        // shape == sphere, > 0
+    Vec3 radiance{0.0};
+};
+
 enum class MaterialType { diffuse, conductor, dielectric };
 
 // "materials": {"name": {"type": "diffuse", "albedo": [3] in [0, 1]} |
@@ -117,7 +131,9 @@ struct Scene {
     std::string display_name;        // names the file in messages
     std::filesystem::path base_dir;  // mesh paths are relative to it
     Camera camera;
-    std::vector<PointLight> lights;
+    std::vector<PointLight> lights;      // point lights (table light index = this index)
+    std::vector<AreaLight> area_lights;  // quad and sphere lights, in file order among
+                                         // themselves ("lights" mixes both kinds)
     std::vector<Material> materials;     // in file order
     std::vector<Object> objects;         // object ids = indices (CONTRACT.md)
     std::vector<geometry::Mesh> meshes;  // world space, one per object

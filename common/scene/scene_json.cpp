@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // Scene parser: "caustics-scene/1" JSON -> Scene, with field-path error messages.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <set>
 
+#include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
 #include "common/bounds/bound_params.h"
@@ -409,17 +411,21 @@ private:
         if (!j.is_array())
             return error("lights", std::string("expected an array, got ") + type_name(j));
         if (j.empty())
-            return error("lights", "no lights (at least one point light is required)");
+            return error("lights", "no lights (at least one light is required)");
         for (std::size_t i = 0; i < j.size(); ++i) {
             const std::string p = index("lights", i);
             const Json& l = j[i];
             CAUSTICS_TRY(expect_object(l, p));
-            CAUSTICS_TRY(check_keys(l, p, {"type", "position", "intensity"}));
             CAUSTICS_TRY_ASSIGN(const Json* type, require(l, p, "type"));
             CAUSTICS_TRY_ASSIGN(const std::string t, string(*type, join(p, "type")));
+            if (t == "quad" || t == "sphere") {
+                CAUSTICS_TRY(parse_area_light(l, p, t == "quad"));
+                continue;
+            }
             if (t != "point")
-                return error(join(p, "type"),
-                             "unsupported light type \"" + excerpt(t) + "\" (only \"point\")");
+                return error(join(p, "type"), "unsupported light type \"" + excerpt(t) +
+                                                  "\" (\"point\", \"quad\" or \"sphere\")");
+            CAUSTICS_TRY(check_keys(l, p, {"type", "position", "intensity"}));
             PointLight light;
             CAUSTICS_TRY_ASSIGN(const Json* pos, require(l, p, "position"));
             CAUSTICS_TRY_ASSIGN(light.position, vec3(*pos, join(p, "position")));
@@ -433,6 +439,50 @@ private:
                 warn(join(p, "intensity"), "light has zero intensity");
             m_scene.lights.push_back(light);
         }
+        return {};
+    }
+
+    // {"type": "quad", "origin", "edge_u", "edge_v", "radiance"} or {"type": "sphere",
+    // "center", "radius", "radiance"} (scene.h AreaLight).
+    Result<void> parse_area_light(const Json& l, const std::string& p, bool is_quad) {
+        AreaLight light;
+        if (is_quad) {
+            CAUSTICS_TRY(check_keys(l, p, {"type", "origin", "edge_u", "edge_v", "radiance"}));
+            light.shape = AreaLightShape::quad;
+            CAUSTICS_TRY_ASSIGN(const Json* origin, require(l, p, "origin"));
+            CAUSTICS_TRY_ASSIGN(light.quad.origin, vec3(*origin, join(p, "origin")));
+            CAUSTICS_TRY_ASSIGN(const Json* eu, require(l, p, "edge_u"));
+            CAUSTICS_TRY_ASSIGN(light.quad.edge_u, vec3(*eu, join(p, "edge_u")));
+            CAUSTICS_TRY_ASSIGN(const Json* ev, require(l, p, "edge_v"));
+            CAUSTICS_TRY_ASSIGN(light.quad.edge_v, vec3(*ev, join(p, "edge_v")));
+            if (!within_coordinate_limit(light.quad.origin) ||
+                !within_coordinate_limit(light.quad.edge_u) ||
+                !within_coordinate_limit(light.quad.edge_v))
+                return error(p, "origin or edge is " + coordinate_limit_message());
+            if (light.quad.is_degenerate())
+                return error(p, "zero-area quad light (edge_u x edge_v is zero or nearly so)");
+        } else {
+            CAUSTICS_TRY(check_keys(l, p, {"type", "center", "radius", "radiance"}));
+            light.shape = AreaLightShape::sphere;
+            CAUSTICS_TRY_ASSIGN(const Json* center, require(l, p, "center"));
+            CAUSTICS_TRY_ASSIGN(light.center, vec3(*center, join(p, "center")));
+            if (!within_coordinate_limit(light.center))
+                return error(join(p, "center"), coordinate_limit_message());
+            CAUSTICS_TRY_ASSIGN(const Json* radius, require(l, p, "radius"));
+            CAUSTICS_TRY_ASSIGN(light.radius,
+                                number_at_least(*radius, join(p, "radius"), 0.0, true));
+            if (!within_coordinate_limit(Vec3(light.radius)) ||
+                !(light.radius > 1e-12 * std::max(1.0, glm::length(light.center))))
+                return error(join(p, "radius"),
+                             "must be > 1e-12 x max(1, |center|) and within the coordinate "
+                             "limit (got " + format_real(light.radius) + ")");
+        }
+        CAUSTICS_TRY_ASSIGN(const Json* radiance, require(l, p, "radiance"));
+        CAUSTICS_TRY_ASSIGN(light.radiance,
+                            vec3_at_least(*radiance, join(p, "radiance"), 0.0, false));
+        if (light.radiance == Vec3(0.0))
+            warn(join(p, "radiance"), "light has zero radiance");
+        m_scene.area_lights.push_back(light);
         return {};
     }
 

@@ -377,6 +377,89 @@ TEST_F(SceneJson, WrongFormatAndLightType) {
     EXPECT_CONTAINS(m, "scene.json: materials.floor.type: unknown material type");
 }
 
+TEST_F(SceneJson, AreaLightsParse) {
+    auto scene = parse(scene_text(
+        k_floor, "",
+        R"([{"type": "quad", "origin": [0, 2, 0], "edge_u": [0.5, 0, 0],
+              "edge_v": [0, 0, 0.25], "radiance": [1, 2, 3]},
+             {"type": "point", "position": [3, 1, 4], "intensity": [5, 5, 5]},
+             {"type": "sphere", "center": [1, 3, 1], "radius": 0.1, "radiance": [4, 5, 6]}])"));
+    ASSERT_TRUE(scene) << scene.error().message;
+    ASSERT_EQ(scene->lights.size(), 1u);  // point lights keep their own indices
+    ASSERT_EQ(scene->area_lights.size(), 2u);
+    const AreaLight& q = scene->area_lights[0];
+    EXPECT_EQ(q.shape, AreaLightShape::quad);
+    EXPECT_EQ(q.quad.edge_v, Vec3(0, 0, 0.25));
+    EXPECT_DOUBLE_EQ(q.quad.area(), 0.125);
+    EXPECT_EQ(q.quad.normal(), Vec3(0, -1, 0));  // (0.5,0,0) x (0,0,0.25): emits down
+    EXPECT_EQ(q.radiance, Vec3(1, 2, 3));
+    const AreaLight& sp = scene->area_lights[1];
+    EXPECT_EQ(sp.shape, AreaLightShape::sphere);
+    EXPECT_EQ(sp.center, Vec3(1, 3, 1));
+    EXPECT_EQ(sp.radius, 0.1);
+    EXPECT_EQ(sp.radiance, Vec3(4, 5, 6));
+    // A scene lit by area lights only is valid (and gets auto effects like any other).
+    auto only = parse(scene_text(
+        k_floor, "",
+        R"([{"type": "sphere", "center": [1, 3, 1], "radius": 0.1, "radiance": [1, 1, 1]}])"));
+    ASSERT_TRUE(only) << only.error().message;
+    EXPECT_TRUE(only->lights.empty());
+}
+
+TEST_F(SceneJson, AreaLightValidation) {
+    const auto quad = [](const std::string& fields) {
+        return R"([{"type": "quad", )" + fields + "}]";
+    };
+    const std::string good_edges =
+        R"("origin": [0, 2, 0], "edge_u": [1, 0, 0], "edge_v": [0, 0, 1])";
+    std::string m = error_of(scene_text(
+        k_floor, "",
+        quad(R"("origin": [0, 2, 0], "edge_u": [1, 0, 0], "edge_v": [2, 0, 0],
+                "radiance": [1, 1, 1])")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0]: zero-area quad light");
+    m = error_of(scene_text(k_floor, "", quad(good_edges + R"(, "radiance": [1, -1, 1])")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].radiance[1]: must be >= 0");
+    m = error_of(scene_text(k_floor, "", quad(good_edges + R"(, "radiance": [1, 1e999, 1])")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].radiance[1]: non-finite number");
+    m = error_of(scene_text(k_floor, "", quad(good_edges)));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].radiance: missing required field");
+    m = error_of(scene_text(k_floor, "", quad(good_edges + R"(, "radiance": [1, 1, 1],
+                                                   "intensity": [1, 1, 1])")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].intensity: unknown key \"intensity\"");
+    m = error_of(scene_text(k_floor, "",
+                            quad(R"("origin": [0, 2, 0], "edge_u": [1, 0, 0],
+                                    "edge_v": [0, 0, 2e9], "radiance": [1, 1, 1])")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0]: origin or edge is ");
+    const auto sphere = [](const std::string& radius) {
+        return R"([{"type": "sphere", "center": [0, 2, 0], "radius": )" + radius +
+               R"(, "radiance": [1, 1, 1]}])";
+    };
+    for (const char* r : {"-0.5", "0"}) {
+        m = error_of(scene_text(k_floor, "", sphere(r)));
+        EXPECT_CONTAINS(m, "scene.json: lights[0].radius: must be > 0");
+    }
+    m = error_of(scene_text(k_floor, "", sphere("1e-300")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].radius: must be > 1e-12 x max(1, |center|)");
+    m = error_of(scene_text(k_floor, "", sphere("1e999")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].radius: non-finite number");
+    m = error_of(scene_text(k_floor, "", sphere("\"big\"")));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].radius: expected a number");
+    m = error_of(scene_text(
+        k_floor, "",
+        R"([{"type": "sphere", "center": [0, 2, 0], "radius": 1, "radiance": [1, 1, 1],
+             "edge_u": [1, 0, 0]}])"));
+    EXPECT_CONTAINS(m, "scene.json: lights[0].edge_u: unknown key \"edge_u\"");
+    auto zero = parse(scene_text(
+        k_floor, "",
+        R"([{"type": "sphere", "center": [0, 2, 0], "radius": 1, "radiance": [0, 0, 0]}])"));
+    ASSERT_TRUE(zero) << zero.error().message;
+    bool warned = false;
+    for (const std::string& w : zero->warnings)
+        warned = warned || w.find("lights[0].radiance: light has zero radiance") !=
+                               std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
 TEST_F(SceneJson, ZeroAreaReceiver) {
     const std::string m = error_of(scene_text(
         R"({"quad": {"origin": [0,0,0], "edge_u": [1,0,0], "edge_v": [2,0,0]},
