@@ -122,6 +122,13 @@ add_test(NAME render_cli
           ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(render_cli PROPERTIES LABELS integration TIMEOUT 300)
 
+# caustics-render with quad and sphere lights in every mode (issue 13; no tables).
+add_test(NAME area_light_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/area_light_cli_test.sh
+          $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-imgdiff>
+          ${CAUSTICS_TEST_MESHES_DIR})
+set_tests_properties(area_light_cli PROPERTIES LABELS integration TIMEOUT 300)
+
 # caustics-merge: tile parts sum to the whole render; incomplete, repeated or mixed parts
 # are refused.
 add_test(NAME merge_cli
