@@ -159,6 +159,12 @@ int main(int argc, char** argv) {
     }
     for (const auto& line : result->skipped)
         std::fprintf(stderr, "caustics-bounds: warning: %s\n", line.c_str());
+    if (!scene->area_lights.empty())
+        std::fprintf(stderr,
+                     "caustics-bounds: warning: %zu area light(s) get no table: there are "
+                     "no bounds over area lights yet (caustics-render solves every "
+                     "triangle for them, P = 1)\n",
+                     scene->area_lights.size());
     if (!write_csv_file(*options.csv_path, result->tables))
         return 1;
     if (options.stats)

@@ -126,7 +126,7 @@ set_tests_properties(render_cli PROPERTIES LABELS integration TIMEOUT 300)
 add_test(NAME area_light_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/area_light_cli_test.sh
           $<TARGET_FILE:caustics-render> $<TARGET_FILE:caustics-imgdiff>
-          ${CAUSTICS_TEST_MESHES_DIR})
+          ${CAUSTICS_TEST_MESHES_DIR} $<TARGET_FILE:caustics-bounds>)
 set_tests_properties(area_light_cli PROPERTIES LABELS integration TIMEOUT 300)
 
 # caustics-merge: tile parts sum to the whole render; incomplete, repeated or mixed parts

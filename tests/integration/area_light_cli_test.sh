@@ -3,17 +3,19 @@
 # caustics-render on a tiny scene lit by a quad and a sphere light (issue 13): every mode
 # renders without tables ("no table needed"), the caustic layer is non-zero in every mode
 # and enumerate's and bounded's are the same estimate (bitwise: no area-light bounds, so
-# bounded solves all triangles with P = 1 too); a bad area light exits 1 naming the field.
+# bounded solves all triangles with P = 1 too); a bad area light exits 1 naming the field;
+# caustics-bounds writes no table for area lights and says so.
 #
-# usage: area_light_cli_test.sh CAUSTICS_RENDER CAUSTICS_IMGDIFF MESH_DIR
+# usage: area_light_cli_test.sh CAUSTICS_RENDER CAUSTICS_IMGDIFF MESH_DIR CAUSTICS_BOUNDS
 set -euo pipefail
-if [[ $# -ne 3 ]]; then
-    echo "usage: $0 CAUSTICS_RENDER CAUSTICS_IMGDIFF MESH_DIR" >&2
+if [[ $# -ne 4 ]]; then
+    echo "usage: $0 CAUSTICS_RENDER CAUSTICS_IMGDIFF MESH_DIR CAUSTICS_BOUNDS" >&2
     exit 2
 fi
 RENDER=$1
 IMGDIFF=$2
 MESHES=$(cd "$3" && pwd)
+BOUNDS=$4
 WORK=$(mktemp -d "${TMPDIR:-/tmp}/area_light_cli.XXXXXX")
 trap 'rm -rf "$WORK"' EXIT
 cd "$WORK"
@@ -68,6 +70,14 @@ if [[ -f bounded.exr && -f enumerate.exr && -f lighttrace.exr ]]; then
     mse=$("$IMGDIFF" bounded.exr enumerate.exr | cut -d, -f3)
     awk -v m="$mse" 'BEGIN { exit !(m == 0) }' ||
         fail "bounded and enumerate differ (mse $mse): both must solve all triangles"
+fi
+
+if "$BOUNDS" scene.json --csv bounds.csv -q >bounds.log 2>&1; then
+    grep -q "2 area light(s) get no table" bounds.log ||
+        fail "caustics-bounds: no area-light warning: $(cat bounds.log)"
+    [[ $(wc -l <bounds.csv) == 1 ]] || fail "caustics-bounds: expected only the CSV header"
+else
+    fail "caustics-bounds on area lights: exit $? ($(cat bounds.log))"
 fi
 
 write_scene bad.json '[{"type": "sphere", "center": [0, 1, 0], "radius": -1, "radiance": [1, 1, 1]}]'
