@@ -234,5 +234,34 @@ TEST(AreaLightCamera, CameraSeesTheEmittingSideOnlyAndBeforeTheFirstDiffuseVerte
     EXPECT_LT(down.total[0], 0.5 / std::numbers::pi * 1.0 * 4.0 / 4.0 * 1.0001);
 }
 
+TEST(AreaLightCamera, EmitterSeenInAMirrorCarriesTheFresnelFactor) {
+    // Camera -> gold mirror (y = 0, facing up) -> quad light (y = 2, facing down): a
+    // specular-only camera path that meets the emitter sees F(cos_i) L; no light sample
+    // adds to it (the path has no diffuse vertex).
+    testing::TempDir dir;
+    const auto s = testing::build_scene(R"({
+  "format": "caustics-scene/1",
+  "lights": [{"type": "quad", "origin": [-2, 2, -2], "edge_u": [4, 0, 0], "edge_v": [0, 0, 4],
+              "radiance": [1, 2, 3]}],
+  "materials": {
+    "gold": {"type": "conductor", "eta": [0.143, 0.375, 1.442], "k": [3.982, 2.385, 1.603]}
+  },
+  "objects": [
+    {"quad": {"origin": [-1, 0, 1], "edge_u": [2, 0, 0], "edge_v": [0, 0, -2]},
+     "material": "gold"}
+  ]
+})", dir.path(), false);
+    ASSERT_TRUE(s);
+    const Integrator it = make_integrator(*s, RenderMode::enumerate);
+    SampleRng rng(10, 0, 0);
+    const Vec3 d = glm::normalize(Vec3(0.3, -1.0, 0.0));
+    const RadianceSample r = it.radiance(Ray{Vec3(0.1, 1, 0.2), d}, rng, nullptr);
+    const scene::Material& gold = s->scene.materials[0];
+    const Spectrum expected = fresnel_conductor(-d.y, gold.eta, gold.k) * Vec3(1, 2, 3);
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(r.total[c], expected[c], 1e-12 * expected[c]) << c;
+    EXPECT_EQ(r.caustic, Vec3(0.0));
+}
+
 }  // namespace
 }  // namespace caustics::render
