@@ -171,8 +171,8 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
         // An emitter in front of the surface (or of nothing) ends the path with its
         // radiance; only before the first diffuse vertex (area_lighting.h: no double
         // counting). Emitters are no Embree geometry and occlude nothing else.
-        if (const auto e = nearest_emitter(sc, origin, dir, t_min,
-                                           hit ? hit->t : std::numeric_limits<double>::infinity())) {
+        const double t_hit = hit ? hit->t : std::numeric_limits<double>::infinity();
+        if (const auto e = nearest_emitter(sc, origin, dir, t_min, t_hit)) {
             out.total += beta * sc.area_lights[e->light].radiance;
             return out;
         }

@@ -93,7 +93,8 @@ TEST(AreaCaustics, SmallSphereMatchesPointLightOfIntensityLPiR2) {
     const double r = 1e-3;
     testing::TempDir dir;
     const auto point = make_scene(
-        reflect_scene(R"([{"type": "point", "position": [0.2, 1.0, 0.1], "intensity": [10, 20, 30]}])"),
+        reflect_scene(R"([{"type": "point", "position": [0.2, 1.0, 0.1],
+                           "intensity": [10, 20, 30]}])"),
         ct::wavy_sheet(6, 0.03), dir, true);
     const auto area = make_scene(
         reflect_scene(sphere_json(centre, r, intensity / (std::numbers::pi * r * r))),
