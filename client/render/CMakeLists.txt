@@ -4,7 +4,8 @@
 # and the render driver (light tracer, film and passes) that caustics-render runs.
 add_library(caustics_render STATIC embree_scene.cpp camera.cpp bsdf.cpp
   integrator.cpp caustic_estimator.cpp mis_weights.cpp light_tracer.cpp
-  photon_budget.cpp renderer.cpp renderer_maps.cpp)
+  photon_budget.cpp renderer.cpp renderer_maps.cpp
+  area_light.cpp area_caustics.cpp area_lighting.cpp)
 target_link_libraries(caustics_render
   PUBLIC caustics_common
   PRIVATE embree caustics_warnings)

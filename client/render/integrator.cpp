@@ -12,6 +12,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "client/render/area_caustics.h"
+#include "client/render/area_light.h"
+#include "client/render/area_lighting.h"
 #include "client/render/caustic_estimator.h"
 
 namespace caustics::render {
@@ -21,6 +24,7 @@ struct Integrator::State {
     const EmbreeScene* embree = nullptr;
     IntegratorOptions options;
     CausticEstimator estimator;
+    AreaCausticEstimator area;  // caustics of area lights (area_caustics.h)
 };
 
 namespace {
@@ -89,7 +93,8 @@ Result<Integrator> Integrator::create(const scene::Scene& scene, const EmbreeSce
         }
     }
     auto state = std::unique_ptr<State>(
-        new State{&scene, &embree, options, CausticEstimator(scene, embree, tables, options)});
+        new State{&scene, &embree, options, CausticEstimator(scene, embree, tables, options),
+                  AreaCausticEstimator(scene, embree, options.solve)});
     return Integrator(std::move(state));
 }
 
@@ -105,7 +110,8 @@ Spectrum Integrator::caustic_irradiance(std::size_t receiver, const Vec3& x, Sam
         return Spectrum(0.0);
     const ReceiverSide side =
         s.scene->receivers[receiver].two_sided ? ReceiverSide::both : ReceiverSide::front;
-    return s.estimator.irradiance(receiver, x, side, rng, stats);
+    return s.estimator.irradiance(receiver, x, side, rng, stats) +
+           s.area.irradiance(receiver, x, side, rng, stats);
 }
 
 namespace {
@@ -168,6 +174,14 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
     double t_min = 0.0;
     for (int depth = 0;; ++depth) {
         const auto hit = s.embree->intersect(origin, dir, t_min, std::numeric_limits<double>::infinity());
+        // An emitter in front of the surface (or of nothing) ends the path with its
+        // radiance; only before the first diffuse vertex (area_lighting.h: no double
+        // counting). Emitters are no Embree geometry and occlude nothing else.
+        const double t_hit = hit ? hit->t : std::numeric_limits<double>::infinity();
+        if (const auto e = nearest_emitter(sc, origin, dir, t_min, t_hit)) {
+            out.total += beta * sc.area_lights[e->light].radiance;
+            return out;
+        }
         if (!hit)
             return out;
         const scene::Object& obj = sc.objects[hit->object];
@@ -206,19 +220,27 @@ RadianceSample Integrator::radiance(const Ray& ray, SampleRng& rng,
                 continue;
             out.total += beta * f * light.intensity * (std::fabs(cos_l) / d2);
         }
+        if (!sc.area_lights.empty())  // soft shadows: one light sample per area light
+            out.total += beta * f * area_direct_irradiance(sc, *s.embree, x, n, side, rng);
         if (obj.receiver_index >= 0 && s.options.mode != RenderMode::lighttrace) {
             const ReceiverSide rs = side > 0.0 ? ReceiverSide::front : ReceiverSide::back;
             // Auto mode, directly seen x: the light tracer samples this path too, so
             // each path gets w_B (mis_weights.h); behind a specular vertex it cannot
             // (its splat goes straight to the eye), so the bounded side keeps weight 1.
+            const bool direct_auto = s.options.mode == RenderMode::automatic &&
+                                     s.options.mis.camera && depth == 0;
             std::optional<BoundedMis> mis;
-            if (s.options.mode == RenderMode::automatic && s.options.mis.camera && depth == 0)
+            if (direct_auto)
                 mis = BoundedMis{s.options.mis.heuristic,
                                  camera_area_density(*s.options.mis.camera, x, n),
                                  &s.options.mis.photons_per_sr};
-            const Spectrum e = s.estimator.irradiance(
-                static_cast<std::size_t>(obj.receiver_index), x, rs, rng, stats,
-                mis ? &*mis : nullptr);
+            const auto r = static_cast<std::size_t>(obj.receiver_index);
+            Spectrum e = s.estimator.irradiance(r, x, rs, rng, stats, mis ? &*mis : nullptr);
+            // Area lights (no bounds yet): a clean split in auto mode. Where their
+            // photons are traced, the directly seen caustic is theirs alone (weight 1,
+            // photon_weight); behind a specular vertex only this side reaches it.
+            if (!(direct_auto && s.options.mis.area_photons))
+                e += s.area.irradiance(r, x, rs, rng, stats);
             const Spectrum c = beta * f * e;
             out.total += c;
             if (depth == 0)
@@ -247,6 +269,9 @@ double Integrator::photon_weight(const PhotonHit& hit) const {
     const State& s = *m_state;
     if (s.options.mode != RenderMode::automatic || !s.options.mis.camera || hit.events != 1)
         return 1.0;  // only one-event paths have a tuple the bounded side can draw
+    if (hit.light >= s.scene->lights.size())
+        return 1.0;  // an area light's photon: the directly seen caustic is the photons'
+                     // alone (MisOptions::area_photons)
     const auto t = s.estimator.tuple_probability(hit.light, hit.receiver, hit.first_object,
                                                  hit.first_triangle, hit.point);
     if (!(t.probability > 0.0))

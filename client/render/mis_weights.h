@@ -75,10 +75,15 @@ struct MisOptions {
     // The camera the image is rendered with (not owned; outlives the integrator). Null:
     // no MIS (the bounded side keeps weight 1; for irradiance maps).
     const Camera* camera = nullptr;
-    // N_l / Omega_l per light: photons per pass per steradian of its emission cone
-    // (0: the light traces no photons). Must match the light tracer and the
+    // N_l / Omega_l per point light: photons per pass per steradian of its emission
+    // cone (0: the light traces no photons). Must match the light tracer and the
     // RenderSettings::photons_per_pass of the render.
     std::vector<double> photons_per_sr;
+    // True when the light tracer also traces the area lights' photons (their chains are
+    // in its covered list). Area lights have no bounds yet, so auto mode splits them
+    // cleanly instead of weighting: directly seen area-light caustics come from the
+    // photons alone (weight 1), those behind a specular vertex from the camera side.
+    bool area_photons = false;
 };
 
 // Returns N / Omega per light for `photons` photons per light per pass and the cones'

@@ -66,7 +66,11 @@ struct AutoFixture {
         s = testing::build_scene(json, dir.path());
         auto c = Camera::create(s->scene.camera);
         camera = *c;
-        auto lt = LightTracer::create(s->scene, *s->embree, covered_chains(s->tables));
+        // As caustics-render's auto mode: the tables' chains, then the area lights'.
+        std::vector<CoveredChain> covered = covered_chains(s->tables);
+        for (CoveredChain& c : area_covered_chains(s->scene))
+            covered.push_back(std::move(c));
+        auto lt = LightTracer::create(s->scene, *s->embree, std::move(covered));
         tracer = std::move(*lt);
         // gamma = 0.5 / (median finite bound): most tuples have P_T < 1 (renderer_test).
         std::vector<float> finite;
@@ -88,6 +92,7 @@ struct AutoFixture {
             o.mis.camera = &*camera;
             o.mis.photons_per_sr =
                 photons_per_steradian(photons, {tracer->cone(0).solid_angle});
+            o.mis.area_photons = !s->scene.area_lights.empty();
         }
         auto it = Integrator::create(s->scene, *s->embree, s->tables, o);
         EXPECT_TRUE(it) << it.error().message;

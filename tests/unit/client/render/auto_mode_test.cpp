@@ -216,5 +216,34 @@ TEST(AutoModeImage, EqualsEnumerateAndLightTracerRefraction) {
     check_auto_unbiased(f, "T");
 }
 
+// The R scene with a small quad light beside the point light. Area lights have no bounds,
+// so auto mode splits them (MisOptions::area_photons): photons for the directly seen
+// ceiling, the camera side behind the sheet. Each part alone would miss light: dropping
+// either side fails the comparison with enumerate.
+TEST(AutoModeImage, AreaLightSplitEqualsEnumerate) {
+    std::string json = k_auto_reflect_scene;
+    const std::string point = R"("intensity": [10, 20, 30]})";
+    const std::size_t at = json.find(point);
+    ASSERT_NE(at, std::string::npos);
+    json.insert(at + point.size(),
+                R"(, {"type": "quad", "origin": [-0.3, 1.2, -0.1], "edge_u": [0.2, 0, 0],
+                      "edge_v": [0, 0, 0.2], "radiance": [300, 200, 100]})");
+    const AutoFixture f(json.c_str(), ct::wavy_sheet(6, 0.03));
+    ASSERT_EQ(f.s->scene.area_lights.size(), 1u);
+    ASSERT_EQ(f.tracer->light_count(), 2u);
+    ASSERT_TRUE(f.tracer->emits(1));
+    constexpr std::uint64_t photons = 3000;
+    constexpr int runs = 24, spp = 8;
+    const Integrator autom = f.integrator(RenderMode::automatic, photons);
+    const Integrator enumerate = f.integrator(RenderMode::enumerate, 0);
+    const Layers la = over_runs(runs, 400, [&](std::uint64_t seed) {
+        return *render_image(*f.camera, autom, &*f.tracer, settings_of(spp, seed, photons));
+    });
+    const Layers le = over_runs(runs, 500, [&](std::uint64_t seed) {
+        return *render_image(*f.camera, enumerate, nullptr, settings_of(spp, seed, 0));
+    });
+    expect_layers_agree(la, le, "R + quad light: auto vs enumerate", true);
+}
+
 }  // namespace
 }  // namespace caustics::render
