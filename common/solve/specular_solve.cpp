@@ -102,7 +102,9 @@ SolveResult solve_paths_with_stats(const bounds::SpecularTriangle& tri, const Ve
     base.t1 = glm::normalize(tri.e1);
     base.t2 = glm::normalize(glm::cross(base.g, base.t1));
     // Sub-problems: h = ci w_i + co w_o and the side signs of their admissible points.
-    std::vector<std::pair<Problem, SideRule>> problems;
+    // At most two (T: entering and exiting); a fixed array, no allocation per solve.
+    std::array<std::pair<Problem, SideRule>, 2> problems;
+    std::size_t problem_count = 0;
     if (event == Event::reflection) {
         const Vec3 to_light = light - tri.p0;
         const double gl = glm::dot(base.g, to_light);
@@ -110,17 +112,18 @@ SolveResult solve_paths_with_stats(const bounds::SpecularTriangle& tri, const Ve
         // g . (pL - x1) is constant on the plane; use its sign unless nearly 0.
         if (std::fabs(gl) > 1e-9 * glm::length(base.g) * glm::length(to_light))
             rule.g_side = gl > 0.0 ? 1 : -1;
-        problems.push_back({base, rule});
+        problems[problem_count++] = {base, rule};
     } else {
         Problem enter = base, exit = base;
         enter.ci = 1.0 / ior;  // eta_i / eta_o, light outside
         exit.ci = ior;
-        problems.push_back({enter, SideRule{1, -1, 0}});
-        problems.push_back({exit, SideRule{-1, 1, 0}});
+        problems[problem_count++] = {enter, SideRule{1, -1, 0}};
+        problems[problem_count++] = {exit, SideRule{-1, 1, 0}};
     }
     SolveStats& st = result.stats;
     const bool fast = options.method == SolveMethod::fast;
-    for (const auto& [p, rule] : problems) {
+    for (std::size_t k = 0; k < problem_count; ++k) {
+        const auto& [p, rule] = problems[k];
         std::vector<Start> starts;
         if (fast && detail::cone_excludes(p, rule)) {
             ++st.cone_excluded;
