@@ -168,10 +168,16 @@ int main(int argc, char** argv) {
     }
     std::optional<render::LightTracer> light_tracer;
     const bool auto_image = options.mode == render::RenderMode::automatic && camera;
+    // Auto mode's photons follow the tables' chains and the area lights' (which have no
+    // tables); lighttrace mode needs no tables.
+    std::vector<render::CoveredChain> covered = render::covered_chains(*scene);
+    if (auto_image) {
+        covered = render::covered_chains(tables.tables);
+        for (render::CoveredChain& c : render::area_covered_chains(*scene))
+            covered.push_back(std::move(c));
+    }
     if (options.mode == render::RenderMode::lighttrace || auto_image) {
-        auto made = render::LightTracer::create(
-            *scene, *embree,
-            auto_image ? render::covered_chains(tables.tables) : render::covered_chains(*scene));
+        auto made = render::LightTracer::create(*scene, *embree, covered);
         if (!made)
             return error(made.error().message);
         light_tracer = std::move(*made);
@@ -179,12 +185,11 @@ int main(int argc, char** argv) {
     std::uint64_t photons = options.photons;
     if (auto_image) {
         // Auto mode's photon budget (photon_budget.h), then the camera side's MIS inputs.
-        const render::PilotView pilot = render::pilot_view(
-            *scene, *embree, *camera, render::covered_chains(tables.tables));
+        const render::PilotView pilot = render::pilot_view(*scene, *embree, *camera, covered);
         if (photons == 0)
             photons = render::auto_photon_budget(pilot, render::k_max_photons_per_pass);
         std::vector<double> omegas;
-        for (std::size_t l = 0; l < light_tracer->light_count(); ++l)
+        for (std::size_t l = 0; l < light_tracer->point_light_count(); ++l)
             omegas.push_back(light_tracer->cone(l).solid_angle);
         if (!options.quiet) {
             const double omega = omegas.empty() ? 0.0 : *std::max_element(omegas.begin(), omegas.end());
@@ -201,6 +206,7 @@ int main(int argc, char** argv) {
             integrator_options.mis.heuristic = options.mis;
             integrator_options.mis.camera = &*camera;
             integrator_options.mis.photons_per_sr = render::photons_per_steradian(photons, omegas);
+            integrator_options.mis.area_photons = !scene->area_lights.empty();
         }
     }
     auto integrator = render::Integrator::create(*scene, *embree, tables.tables,

@@ -113,7 +113,7 @@ std::size_t photon_batch_count(const LightTracer* lt, std::uint64_t photons) {
         return 0;
     std::size_t lights = 0;
     for (std::size_t l = 0; l < lt->light_count(); ++l)
-        lights += lt->cone(l).solid_angle > 0.0 ? 1 : 0;
+        lights += lt->emits(l) ? 1 : 0;
     return lights * static_cast<std::size_t>((photons + k_photon_batch - 1) / k_photon_batch);
 }
 
@@ -148,7 +148,7 @@ Result<RenderResult> render_image(const Camera& camera, const Integrator& integr
     if (weighted) {
         // Auto mode: the camera side weights its paths with this N (mis_weights.h).
         std::vector<double> omegas;
-        for (std::size_t l = 0; l < light_tracer->light_count(); ++l)
+        for (std::size_t l = 0; l < light_tracer->point_light_count(); ++l)
             omegas.push_back(light_tracer->cone(l).solid_angle);
         const IntegratorOptions& io = integrator.options();
         if (io.mis.camera != &camera ||
