@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 
 #include "client/render/area_light.h"
+#include "client/render/path_terms.h"
 #include "common/bounds/chain_polynomials.h"
 #include "common/bounds/table_plan.h"
 
@@ -35,32 +36,6 @@ AreaCausticEstimator::AreaCausticEstimator(const scene::Scene& scene,
     for (std::size_t k = 0; k < m_chains.size(); ++k)
         m_by_receiver[m_chains[k].receiver].push_back(k);
 }
-
-namespace {
-
-// As caustic_estimator.cpp: light leaving x1 towards x arrives on `side` of the receiver.
-bool arrives_on(ReceiverSide side, const Vec3& x1, const Vec3& x, const Vec3& n) {
-    const double s = glm::dot(x1 - x, n);
-    switch (side) {
-    case ReceiverSide::front: return s > 0.0;
-    case ReceiverSide::back: return s < 0.0;
-    case ReceiverSide::both: return s != 0.0;
-    }
-    return false;
-}
-
-// The Fresnel factor of a path, as caustic_estimator.cpp: conductor reflectance per
-// channel at the reflection, dielectric transmittance 1 - F (no eta^2: flux ratio).
-Spectrum path_fresnel(const solve::SpecularPath& path, solve::Event event,
-                      const scene::Material& mat) {
-    if (event == solve::Event::reflection)
-        return fresnel_conductor(std::fabs(glm::dot(path.outgoing, path.shading_normal)),
-                                 mat.eta, mat.k);
-    const double c = std::fabs(glm::dot(path.incident, path.shading_normal));
-    return Spectrum(1.0 - fresnel_dielectric(c, 1.0 / path.eta));
-}
-
-}  // namespace
 
 Spectrum AreaCausticEstimator::from_light_point(std::size_t chain_index,
                                                 const Vec3& light_point,

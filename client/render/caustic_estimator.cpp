@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "client/render/path_terms.h"
 #include "client/render/solve_recorder.h"
 
 namespace caustics::render {
@@ -71,18 +72,6 @@ const table::CellSampler& CausticEstimator::sampler(const Prepared& p, std::uint
 
 namespace {
 
-// True when light leaving x1 towards x arrives on `side` of the receiver (normal n):
-// it arrives on the front iff x1 lies strictly on the front, (x1 - x) . n > 0.
-bool arrives_on(ReceiverSide side, const Vec3& x1, const Vec3& x, const Vec3& n) {
-    const double s = glm::dot(x1 - x, n);
-    switch (side) {
-    case ReceiverSide::front: return s > 0.0;
-    case ReceiverSide::back: return s < 0.0;
-    case ReceiverSide::both: return s != 0.0;
-    }
-    return false;
-}
-
 bool is_finite(double v) { return std::isfinite(v); }
 
 }  // namespace
@@ -133,18 +122,7 @@ Spectrum CausticEstimator::contribution(std::size_t table_index, std::uint32_t t
                 ++stats->nonfinite;
             continue;
         }
-        Spectrum f;
-        if (p.event == solve::Event::reflection) {
-            // Conductor Fresnel at x1 vs the shading normal, per channel (complex IOR).
-            const double c = std::fabs(glm::dot(path.outgoing, path.shading_normal));
-            f = fresnel_conductor(c, mat.eta, mat.k);
-        } else {
-            // Dielectric transmittance 1 - F on the incident side; path.eta is n_i / n_t
-            // (1/ior entering, ior exiting) and fresnel_dielectric takes n_t / n_i.
-            // No eta^2 factor: E_j is a flux ratio (integrator.h).
-            const double c = std::fabs(glm::dot(path.incident, path.shading_normal));
-            f = Spectrum(1.0 - fresnel_dielectric(c, 1.0 / path.eta));
-        }
+        const Spectrum f = path_fresnel(path, p.event, mat);
         double weight = 1.0;
         if (mis) {
             // w_B = h(p_cam P_T, N q E_j / Omega), q = 1 - F for T (the photon's branch
