@@ -170,12 +170,11 @@ int main(int argc, char** argv) {
     const bool auto_image = options.mode == render::RenderMode::automatic && camera;
     // Auto mode's photons follow the tables' chains and the area lights' (which have no
     // tables); lighttrace mode needs no tables.
-    std::vector<render::CoveredChain> covered = render::covered_chains(*scene);
-    if (auto_image) {
-        covered = render::covered_chains(tables.tables);
+    std::vector<render::CoveredChain> covered =
+        auto_image ? render::covered_chains(tables.tables) : render::covered_chains(*scene);
+    if (auto_image)
         for (render::CoveredChain& c : render::area_covered_chains(*scene))
             covered.push_back(std::move(c));
-    }
     if (options.mode == render::RenderMode::lighttrace || auto_image) {
         auto made = render::LightTracer::create(*scene, *embree, covered);
         if (!made)
