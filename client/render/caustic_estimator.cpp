@@ -10,6 +10,14 @@
 #include "client/render/solve_recorder.h"
 
 namespace caustics::render {
+namespace {
+
+// The event of a chain letter: R reflects (conductors), T refracts (dielectrics).
+solve::Event event_of_letter(char letter) {
+    return letter == 'R' ? solve::Event::reflection : solve::Event::refraction;
+}
+
+}  // namespace
 
 CausticEstimator::CausticEstimator(const scene::Scene& scene, const EmbreeScene& embree,
                                    std::span<const table::Table> tables,
@@ -28,8 +36,11 @@ CausticEstimator::CausticEstimator(const scene::Scene& scene, const EmbreeScene&
         p.light = light.position;
         p.intensity = light.intensity;
         p.light_index = t.header().light;
-        p.event = t.chain() == scene::Chain::R ? solve::Event::reflection
-                                               : solve::Event::refraction;
+        const std::string_view name = scene::chain_name(t.chain());
+        p.event = event_of_letter(name[0]);
+        p.two_bounce = t.two_bounce();
+        if (p.two_bounce)
+            p.event2 = event_of_letter(name[1]);
         const std::size_t cells = static_cast<std::size_t>(t.res()) * t.res();
         p.samplers = std::make_unique<std::atomic<const table::CellSampler*>[]>(cells);
         for (std::size_t c = 0; c < cells; ++c)
@@ -78,15 +89,19 @@ bool is_finite(double v) { return std::isfinite(v); }
 
 Spectrum CausticEstimator::tuple_contribution(std::size_t table_index, std::uint32_t tuple,
                                               const Vec3& x, ReceiverSide side,
-                                              IntegratorStats* stats) const {
-    return contribution(table_index, tuple, x, side, stats, false);
+                                              IntegratorStats* stats,
+                                              std::uint32_t tuple2) const {
+    return contribution(table_index, tuple, tuple2, x, side, stats, false);
 }
 
 Spectrum CausticEstimator::contribution(std::size_t table_index, std::uint32_t tuple,
-                                        const Vec3& x, ReceiverSide side,
-                                        IntegratorStats* stats, bool record,
-                                        const BoundedMis* mis, double probability) const {
+                                        std::uint32_t tuple2, const Vec3& x,
+                                        ReceiverSide side, IntegratorStats* stats,
+                                        bool record, const BoundedMis* mis,
+                                        double probability) const {
     const Prepared& p = m_tables[table_index];
+    if (p.two_bounce)
+        return pair_contribution(table_index, tuple, tuple2, x, side, stats, mis, probability);
     const table::TableHeader& h = p.table->header();
     const table::TupleRef ref = h.tuples.decode(tuple);
     const geometry::Mesh& mesh = m_scene->mesh_of(ref.object);
@@ -164,8 +179,8 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
             // (the bound is conservative), as in bounded mode where their P is 0.
             const table::CellView cell = p.table->cell(ci, cj);
             for (std::size_t e = 0; e < cell.size(); ++e)
-                if (cell.bounds()[e] > 0.0f)
-                    sum += contribution(k, cell.tuples()[e], x, side, stats, record);
+                if (const table::TableEntry entry = cell[e]; entry.bound > 0.0f)
+                    sum += contribution(k, entry.tuple, entry.tuple2, x, side, stats, record);
             continue;
         }
         std::optional<table::CellSampler> local;
@@ -179,7 +194,8 @@ Spectrum CausticEstimator::irradiance(std::size_t receiver, const Vec3& x,
         s.draw(uniforms.data(), &selected);
         // Horvitz-Thompson: each selected tuple's contribution divided by its P_T (§4.3).
         for (const table::Selected& sel : selected)
-            sum += contribution(k, sel.tuple, x, side, stats, record, mis, sel.probability) /
+            sum += contribution(k, sel.tuple, sel.tuple2, x, side, stats, record, mis,
+                                sel.probability) /
                    sel.probability;
     }
     return sum;
@@ -195,30 +211,38 @@ const table::CellSampler& CausticEstimator::sampler_for(
 }
 
 CausticEstimator::TupleProbability CausticEstimator::tuple_probability(
-    std::size_t light, std::size_t receiver, std::uint32_t object, std::uint32_t triangle,
-    const Vec3& x) const {
+    std::size_t light, std::size_t receiver, scene::Chain chain,
+    std::span<const Vertex> vertices, const Vec3& x) const {
     TupleProbability out;
-    if (receiver >= m_by_receiver.size())
+    if (receiver >= m_by_receiver.size() || vertices.size() != (table::is_two_bounce(chain) ? 2u : 1u))
         return out;
     const Vec2 uv = m_scene->receivers[receiver].quad.uv_of(x);
     if (!(uv.x >= 0.0 && uv.x <= 1.0 && uv.y >= 0.0 && uv.y <= 1.0))
         return out;
     for (const std::size_t k : m_by_receiver[receiver]) {
         const Prepared& p = m_tables[k];
-        if (p.light_index != light)
+        // At most one table per (light, receiver, chain) (Integrator::create): a T and a
+        // TT table share the glass objects, so the chain decides, not the tuple space.
+        if (p.light_index != light || p.table->chain() != chain)
             continue;
-        const std::optional<std::uint32_t> id = p.table->header().tuples.try_encode(object, triangle);
-        if (!id)
-            continue;  // another chain's table (R and T tuple spaces hold other objects)
+        const table::TupleSpace& space = p.table->header().tuples;
+        const std::optional<std::uint32_t> id =
+            space.try_encode(vertices[0].object, vertices[0].triangle);
+        std::optional<std::uint32_t> id2 = table::k_no_tuple;
+        if (vertices.size() == 2)
+            id2 = space.try_encode(vertices[1].object, vertices[1].triangle);
+        if (!id || !id2)
+            return out;  // not in the chain's tuple space: never sampled (P = 0)
         out.table = k;
         const geometry::CellIndex c = geometry::cell_of(uv, static_cast<int>(p.table->res()));
         const auto ci = static_cast<std::uint32_t>(c.i), cj = static_cast<std::uint32_t>(c.j);
         const table::CellView cell = p.table->cell(ci, cj);
         for (std::size_t e = 0; e < cell.size(); ++e) {
-            if (cell.tuples()[e] != *id)
+            const table::TableEntry entry = cell[e];
+            if (entry.tuple != *id || entry.tuple2 != *id2)
                 continue;
             if (m_options.mode == RenderMode::enumerate || m_options.mode == RenderMode::lighttrace) {
-                out.probability = cell.bounds()[e] > 0.0f ? 1.0 : 0.0;
+                out.probability = entry.bound > 0.0f ? 1.0 : 0.0;
                 return out;
             }
             std::optional<table::CellSampler> local;

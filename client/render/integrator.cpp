@@ -16,6 +16,7 @@
 #include "client/render/area_light.h"
 #include "client/render/area_lighting.h"
 #include "client/render/caustic_estimator.h"
+#include "common/solve/two_vertex_map.h"
 
 namespace caustics::render {
 
@@ -46,19 +47,24 @@ Result<void> check_table(const scene::Scene& scene, std::size_t k, const table::
     if (h.receiver >= scene.receivers.size())
         return bad("the scene has " + std::to_string(scene.receivers.size()) +
                    " receiver(s)");
-    if (h.chain != scene::Chain::R && h.chain != scene::Chain::T)
-        return bad("two-bounce chains are not supported by the integrator");
     if (!scene.effects.contains(h.chain))
         return bad("the chain is not among the scene's effects");
-    const auto want = h.chain == scene::Chain::R ? scene::MaterialType::conductor
-                                                 : scene::MaterialType::dielectric;
+    // Every tuple object holds some vertex of the chain: conductors for R, dielectrics
+    // for T (a two-bounce table's space holds the objects of both letters).
+    const std::string_view letters = scene::chain_name(h.chain);
+    const bool wants_conductor = letters.find('R') != std::string_view::npos;
+    const bool wants_dielectric = letters.find('T') != std::string_view::npos;
     for (const table::TupleObject& o : h.tuples.objects()) {
         const std::string obj = "tuple object " + std::to_string(o.object);
         if (o.object >= scene.objects.size())
             return bad(obj + " is not an object of the scene");
-        if (scene.material_of(o.object).type != want)
+        const scene::MaterialType type = scene.material_of(o.object).type;
+        if (!(type == scene::MaterialType::conductor && wants_conductor) &&
+            !(type == scene::MaterialType::dielectric && wants_dielectric))
             return bad(obj + " is not a " +
-                       (h.chain == scene::Chain::R ? "conductor" : "dielectric"));
+                       std::string(wants_conductor && wants_dielectric ? "conductor or dielectric"
+                                   : wants_conductor                  ? "conductor"
+                                                                      : "dielectric"));
         if (scene.mesh_of(o.object).triangle_count() != o.triangle_count)
             return bad(obj + " has " +
                        std::to_string(scene.mesh_of(o.object).triangle_count()) +
@@ -255,45 +261,90 @@ const IntegratorOptions& Integrator::options() const { return m_state->options; 
 double Integrator::bounded_weight(std::size_t light, std::size_t receiver,
                                   std::uint32_t object, std::uint32_t triangle,
                                   const Vec3& x, double irradiance, double branch) const {
+    const scene::Chain chain =
+        m_state->scene->material_of(object).type == scene::MaterialType::conductor
+            ? scene::Chain::R
+            : scene::Chain::T;
+    const CausticEstimator::Vertex v[1] = {{object, triangle}};
+    return bounded_weight(light, receiver, chain, v, x, irradiance, branch);
+}
+
+double Integrator::bounded_weight(std::size_t light, std::size_t receiver,
+                                  scene::Chain chain,
+                                  std::span<const TupleVertex> vertices,
+                                  const Vec3& x, double irradiance, double branch) const {
     const State& s = *m_state;
     if (s.options.mode != RenderMode::automatic || !s.options.mis.camera)
         return 1.0;
-    const auto t = s.estimator.tuple_probability(light, receiver, object, triangle, x);
+    const auto t = s.estimator.tuple_probability(light, receiver, chain, vertices, x);
     const Vec3 n = s.scene->receivers[receiver].quad.normal();
     return bounded_path_weight(s.options.mis.heuristic,
                                camera_area_density(*s.options.mis.camera, x, n), t.probability,
                                s.options.mis.photons_per_sr[light], branch, irradiance);
 }
 
+namespace {
+
+// Returns E_j of a photon's own path, the quantity the camera side gets from its solver
+// for the same path (mis_weights.h): the one-bounce path_irradiance, or the two-vertex
+// map's irradiance at the photon's (u1, v1) (solve/two_vertex_map.h); 0 when undefined.
+double photon_path_irradiance(const scene::Scene& sc, const PhotonHit& hit,
+                              const solve::Event* events) {
+    const Vec3& light = sc.lights[hit.light].position;
+    const scene::SceneReceiver& rec = sc.receivers[hit.receiver];
+    const scene::Material& mat1 = sc.material_of(hit.first_object);
+    const bounds::SpecularTriangle tri1 =
+        bounds::specular_triangle_of(sc.mesh_of(hit.first_object), hit.first_triangle);
+    if (hit.events == 1)
+        return solve::path_irradiance(tri1, light, hit.first_barycentric.x,
+                                      hit.first_barycentric.y, events[0], mat1.ior, hit.point,
+                                      rec.quad.normal());
+    const solve::ChainVertex first{tri1, events[0], mat1.ior};
+    const solve::ChainVertex second{
+        bounds::specular_triangle_of(sc.mesh_of(hit.second_object), hit.second_triangle),
+        events[1], sc.material_of(hit.second_object).ior};
+    const solve::TwoVertexPoint p =
+        solve::evaluate_two_vertex(first, second, light, rec.quad, hit.first_barycentric.x,
+                                   hit.first_barycentric.y, /*receiver_two_sided=*/true);
+    return p.defined ? p.irradiance : 0.0;
+}
+
+}  // namespace
+
 double Integrator::photon_weight(const PhotonHit& hit) const {
     const State& s = *m_state;
-    if (s.options.mode != RenderMode::automatic || !s.options.mis.camera || hit.events != 1)
-        return 1.0;  // only one-event paths have a tuple the bounded side can draw
+    if (s.options.mode != RenderMode::automatic || !s.options.mis.camera || hit.events < 1 ||
+        hit.events > 2)
+        return 1.0;  // only one- and two-event paths have a tuple the bounded side can draw
     if (hit.light >= s.scene->lights.size())
         return 1.0;  // an area light's photon: the directly seen caustic is the photons'
                      // alone (MisOptions::area_photons)
-    const auto t = s.estimator.tuple_probability(hit.light, hit.receiver, hit.first_object,
-                                                 hit.first_triangle, hit.point);
+    // The photon's chain (its event kinds from the light) and tuple.
+    const CausticEstimator::Vertex vertices[2] = {{hit.first_object, hit.first_triangle},
+                                                  {hit.second_object, hit.second_triangle}};
+    std::string name;
+    solve::Event events[2] = {};
+    for (std::size_t k = 0; k < hit.events; ++k) {
+        const bool conductor = s.scene->material_of(vertices[k].object).type ==
+                               scene::MaterialType::conductor;
+        name += conductor ? 'R' : 'T';
+        events[k] = conductor ? solve::Event::reflection : solve::Event::refraction;
+    }
+    const scene::Chain chain = *scene::parse_chain(name);
+    const auto t = s.estimator.tuple_probability(
+        hit.light, hit.receiver, chain, std::span(vertices, hit.events), hit.point);
     if (!(t.probability > 0.0))
         return 1.0;
-    // E_j of the photon's own path (u, v on its triangle), the quantity the camera side
-    // gets from the solver: the same function of the path (mis_weights.h).
-    const scene::Material& mat = s.scene->material_of(hit.first_object);
-    const bounds::SpecularTriangle tri =
-        bounds::specular_triangle_of(s.scene->mesh_of(hit.first_object), hit.first_triangle);
-    const Vec3 n = s.scene->receivers[hit.receiver].quad.normal();
-    const solve::Event event = mat.type == scene::MaterialType::conductor
-                                   ? solve::Event::reflection
-                                   : solve::Event::refraction;
-    const double e = solve::path_irradiance(tri, s.scene->lights[hit.light].position,
-                                            hit.first_barycentric.x, hit.first_barycentric.y,
-                                            event, mat.ior, hit.point, n);
-    if (!std::isfinite(e))
+    // E_j of the photon's own path (u, v on its first triangle), the quantity the camera
+    // side gets from the solver: the same function of the path (mis_weights.h).
+    const double e = photon_path_irradiance(*s.scene, hit, events);
+    if (!std::isfinite(e) || !(e > 0.0))
         return 1.0;  // exactly on a fold: the camera side drops these paths
+    const Vec3 n = s.scene->receivers[hit.receiver].quad.normal();
     return photon_path_weight(s.options.mis.heuristic,
                               camera_area_density(*s.options.mis.camera, hit.point, n),
                               t.probability, s.options.mis.photons_per_sr[hit.light],
-                              hit.first_branch_probability, e);
+                              hit.branch_probability, e);
 }
 
 }  // namespace caustics::render

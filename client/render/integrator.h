@@ -37,6 +37,7 @@
 #include "client/render/sample_rng.h"
 #include "common/scene/scene.h"
 #include "common/solve/specular_solve.h"
+#include "common/solve/two_vertex_solve.h"
 #include "common/table/cell_sampler.h"
 #include "common/table/table.h"
 #include "common/util/result.h"
@@ -47,6 +48,13 @@ namespace caustics::render {
 enum class RenderMode { bounded, enumerate, lighttrace, automatic };
 
 class SolveRecorder;  // client/render/solve_recorder.h
+
+// A specular vertex of a path's tuple: its object and triangle (the photon side of auto
+// mode names tuples this way).
+struct TupleVertex {
+    std::uint32_t object = 0;
+    std::uint32_t triangle = 0;
+};
 
 struct IntegratorOptions {
     // bounded: P_T from the cell sampler; enumerate: every listed tuple with P = 1;
@@ -60,6 +68,7 @@ struct IntegratorOptions {
     MisOptions mis;                // automatic mode: camera, photons per sr, heuristic
     int max_specular_depth = 10;   // specular bounces along a camera path
     solve::SolveOptions solve;     // per-tuple exact path solve
+    solve::TwoVertexSolveOptions two_vertex_solve;  // per-pair solve (two-bounce tables)
     // bounded mode: keep each cell's table::CellSampler after its first use (about 24
     // bytes per entry + 150 per cell once all are built) instead of rebuilding it per
     // lookup (about 1 us per lookup on plane1k's 26 entries per cell). Same estimates.
@@ -110,8 +119,9 @@ public:
 
     // Automatic mode: returns the MIS weight w_L of a photon that landed at hit.point
     // and splats to the camera of options.mis (mis_weights.h); 1 in the other modes,
-    // for paths the bounded side cannot sample (not one event, tuple not listed in the
-    // cell, P_T = 0) and without a camera. Thread-safe (const).
+    // for paths the bounded side cannot sample (no table of the photon's chain, tuple
+    // (one triangle, or the ordered pair of a two-event photon) not listed in the cell,
+    // P_T = 0) and without a camera. Thread-safe (const).
     double photon_weight(const PhotonHit& hit) const;
 
     // Automatic mode: returns the bounded side's weight w_B of the path of tuple
@@ -121,6 +131,11 @@ public:
     double bounded_weight(std::size_t light, std::size_t receiver, std::uint32_t object,
                           std::uint32_t triangle, const Vec3& x, double irradiance,
                           double branch) const;
+    // The same for a tuple of any chain: `vertices` one per letter of `chain`, from the
+    // light; `branch` the product of the vertices' branch probabilities.
+    double bounded_weight(std::size_t light, std::size_t receiver, scene::Chain chain,
+                          std::span<const TupleVertex> vertices, const Vec3& x,
+                          double irradiance, double branch) const;
 
     const IntegratorOptions& options() const;
 

@@ -230,6 +230,8 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
     std::uint32_t first_triangle = 0;
     Vec2 first_barycentric{0.0};
     double first_branch = 1.0;
+    double branch = 1.0;  // product of the events' branch probabilities
+    std::uint32_t second_triangle = 0;
     double t_min = 0.0;
     for (;;) {
         const std::optional<Hit> hit =
@@ -256,6 +258,11 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
             landed.first_triangle = first_triangle;
             landed.first_barycentric = first_barycentric;
             landed.first_branch_probability = first_branch;
+            if (events == 2) {
+                landed.second_object = objects[1];
+                landed.second_triangle = second_triangle;
+            }
+            landed.branch_probability = branch;
             return landed;
         }
         if (events == m_max_events)
@@ -284,6 +291,7 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
             } else {
                 if (events == 0)
                     first_branch = 1.0 - reflectance;
+                branch *= 1.0 - reflectance;
                 const std::optional<Vec3> refracted = refract(wi, nn, eta);
                 if (!refracted)
                     return std::nullopt;  // unreachable: F = 1 on total internal reflection
@@ -298,6 +306,8 @@ std::optional<PhotonHit> LightTracer::trace_photon(std::size_t light,
         if (events == 0) {
             first_triangle = static_cast<std::uint32_t>(hit->triangle);
             first_barycentric = hit->barycentric;
+        } else if (events == 1) {
+            second_triangle = static_cast<std::uint32_t>(hit->triangle);
         }
         kinds[events] = kind;
         objects[events] = static_cast<std::uint32_t>(hit->object);

@@ -100,12 +100,17 @@ struct PhotonHit {
     Spectrum flux{0.0};        // Phi_0 times the Fresnel factors (W per channel)
     // The specular events on the way and the first one's triangle, barycentrics (as
     // Hit) and branch probability (1 for a conductor, 1 - F for a refraction): what
-    // auto mode's MIS weight needs (Integrator::photon_weight).
+    // auto mode's MIS weight needs (Integrator::photon_weight). With two events also
+    // the second one's object and triangle, and the product of both branch
+    // probabilities (q of a two-bounce path, mis_weights.h).
     std::size_t events = 0;
     std::uint32_t first_object = 0;
     std::uint32_t first_triangle = 0;
     Vec2 first_barycentric{0.0};
     double first_branch_probability = 1.0;
+    std::uint32_t second_object = 0;
+    std::uint32_t second_triangle = 0;
+    double branch_probability = 1.0;  // product over all events
 };
 
 // One light-tracing splat: the photon's contribution to pixel (x, y).

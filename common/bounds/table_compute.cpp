@@ -7,6 +7,7 @@
 #include <ctime>
 #include <string>
 
+#include "common/bounds/pair_table_compute.h"
 #include "common/table/table_builder.h"
 #include "common/util/parallel.h"
 #include "common/util/progress.h"
@@ -27,14 +28,32 @@ double thread_cpu_seconds() {
 
 }  // namespace
 
+table::TableHeader table_header_of(const TablePlan& plan,
+                                   std::span<const geometry::Mesh* const> meshes) {
+    std::vector<table::TupleObject> objects;
+    for (std::size_t k = 0; k < plan.objects.size(); ++k)
+        objects.push_back(table::TupleObject{
+            plan.objects[k].object_id, static_cast<std::uint32_t>(meshes[k]->triangle_count())});
+    table::TableHeader header;
+    header.chain = plan.chain;
+    header.light = plan.light_index;
+    header.receiver = plan.receiver.index;
+    header.res = static_cast<std::uint32_t>(plan.grid_resolution);
+    header.tuples = table::TupleSpace(objects);
+    header.parameters = header_parameters_text(plan);
+    header.key = plan.key;
+    return header;
+}
+
 table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh* const> meshes,
                            const ComputeOptions& options, TableReport* report) {
+    if (table::is_two_bounce(plan.chain))
+        return compute_pair_table(plan, meshes, options, report);
     const auto start = std::chrono::steady_clock::now();
     const TableSpec spec = spec_of(plan);
     const BoundParams& params = plan.params;
     const int res = plan.grid_resolution;
     // The tuple space: every specular object of the chain, all triangle ids.
-    std::vector<table::TupleObject> objects;
     struct Item {
         std::size_t object;  // index into plan.objects
         std::uint32_t triangle;
@@ -45,21 +64,12 @@ table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh
     for (std::size_t k = 0; k < plan.objects.size(); ++k) {
         const geometry::Mesh& mesh = *meshes[k];
         const auto count = static_cast<std::uint32_t>(mesh.triangle_count());
-        objects.push_back(table::TupleObject{plan.objects[k].object_id, count});
         for (std::uint32_t t = 0; t < count; ++t)
             if (!mesh.is_degenerate(t))
                 items.push_back(Item{k, t, offset + t});
         offset += count;
     }
-    table::TableHeader header;
-    header.chain = spec.chain;
-    header.light = static_cast<std::uint32_t>(spec.light);
-    header.receiver = static_cast<std::uint32_t>(spec.receiver);
-    header.res = static_cast<std::uint32_t>(res);
-    header.tuples = table::TupleSpace(objects);
-    header.parameters = header_parameters_text(plan);
-    header.key = plan.key;
-    table::TableBuilder builder(header);
+    table::TableBuilder builder(table_header_of(plan, meshes));
 
     const Vec3 light = plan.light_position;
     const auto& receiver = plan.receiver.quad;

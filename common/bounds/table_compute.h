@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
-// Computes the bound tables a scene calls for: every (light, receiver, one-bounce chain),
-// in parallel over triangles.
+// Computes the bound tables a scene calls for: every (light, receiver, chain), in parallel
+// over triangles (one-bounce chains) or candidate triangle pairs (two-bounce chains,
+// pair_table_compute.h).
 #pragma once
 
 #include <cstddef>
@@ -10,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "common/bounds/pair_bounder.h"
+#include "common/bounds/pair_candidates.h"
 #include "common/bounds/table_key.h"
 #include "common/bounds/table_plan.h"
 #include "common/bounds/triangle_bounder.h"
@@ -24,16 +27,25 @@ struct ComputeOptions {
     bool max_only = false;  // the reference's one-path splat (measurements only)
     // Called after each triangle with (triangles done, total), from the worker threads
     // (concurrently: it must be thread-safe; `done` values may arrive out of order).
+    // Two-bounce tables call it after each pair, in triangle units (pair_table_compute.h).
     std::function<void(std::size_t done, std::size_t total)> on_progress;
 };
 
 // What computing one table cost and produced.
 struct TableReport {
     TableSpec spec;
-    std::size_t triangles = 0;  // non-degenerate triangles bounded
-    TriangleStats stats;
+    std::size_t triangles = 0;  // non-degenerate triangles bounded (of the plan's objects)
+    TriangleStats stats;        // one-bounce tables
+    // Two-bounce tables: the candidate pairs at each pruning stage, the pairs bounded
+    // (candidates less self pairs), what their subdivisions did, and the candidate
+    // search's wall time (not in triangle_seconds).
+    bool two_bounce = false;
+    PairStageCounts pair_stages;
+    std::size_t pairs = 0;
+    PairStats pair_stats;
+    double candidate_seconds = 0.0;
     double seconds = 0.0;       // wall time, bounding + finalize
-    double triangle_seconds = 0.0;  // summed per-triangle time of the bounding (wall)
+    double triangle_seconds = 0.0;  // summed per-triangle (per-pair) time of the bounding (wall)
     // The same on the workers' thread CPU clocks: not inflated by other processes.
     double triangle_cpu_seconds = 0.0;
 };
@@ -58,6 +70,11 @@ table::Table compute_table(const TablePlan& plan, std::span<const geometry::Mesh
 table::Table compute_table(const scene::Scene& scene, const TableSpec& spec,
                            const BoundParams& params, const ComputeOptions& options,
                            TableReport* report);
+
+// Returns the header of the table of `plan` (no entries): its tuple space holds every
+// object of plan.objects with all its triangle ids, in object order.
+table::TableHeader table_header_of(const TablePlan& plan,
+                                   std::span<const geometry::Mesh* const> meshes);
 
 // Returns the meshes of the plan's objects in `scene` (for compute_table).
 std::vector<const geometry::Mesh*> plan_meshes(const scene::Scene& scene, const TablePlan& plan);

@@ -21,3 +21,9 @@ target_link_libraries(unit_render_driver_tests PRIVATE caustics_render caustics_
 # light tracer, bounded alone behind specular vertices.
 caustics_add_unit_test(unit_auto_mode_tests auto_mode_test.cpp auto_mode_specular_test.cpp)
 target_link_libraries(unit_auto_mode_tests PRIVATE caustics_render caustics_test_support)
+
+# Two-bounce chains (issue 12): TT slab and RR mirrors tables from compute_tables list
+# every photon's pair; bounded, enumerate and auto against the light tracer.
+caustics_add_unit_test(unit_two_bounce_render_tests two_bounce_render_test.cpp
+  two_bounce_auto_test.cpp)
+target_link_libraries(unit_two_bounce_render_tests PRIVATE caustics_render caustics_test_support)

@@ -27,6 +27,10 @@ namespace {
 namespace ct = caustics::testing;
 namespace ts = testing_scenes;
 using testing::AutoFixture;
+using testing::expect_layers_agree;
+using testing::Layers;
+using testing::over_runs;
+using testing::settings_of;
 using testing::k_auto_reflect_scene;
 using testing::k_auto_refract_scene;
 
@@ -113,75 +117,6 @@ TEST(AutoModeWeights, OnePathSumsToOneReflection) {
 TEST(AutoModeWeights, OnePathSumsToOneRefraction) {
     const AutoFixture f(k_auto_refract_scene, ct::wavy_sheet(4, 0.03, 1.0, Vec3(0.0, 1.0, 0.0)));
     check_weights_sum_to_one(f, solve::Event::refraction, "T");
-}
-
-// Mean and variance of the mean over `runs` independent renders (seed = first + r) of
-// the RGB and the caustic AOV, per pixel.
-struct Layers {
-    std::vector<Spectrum> rgb, rgb_var, caustic, caustic_var;
-};
-
-Layers over_runs(int runs, std::uint64_t first,
-                 const std::function<RenderResult(std::uint64_t)>& render) {
-    std::vector<std::vector<Spectrum>> a, c;
-    for (int r = 0; r < runs; ++r) {
-        const RenderResult res = render(first + static_cast<std::uint64_t>(r));
-        const FilmResult& f = res.films.at(0);
-        a.emplace_back();
-        c.emplace_back();
-        for (std::size_t k = 0; k + 2 < f.mean.rgb.size(); k += 3) {
-            a.back().emplace_back(f.mean.rgb[k], f.mean.rgb[k + 1], f.mean.rgb[k + 2]);
-            c.back().emplace_back(f.caustic.rgb[k], f.caustic.rgb[k + 1], f.caustic.rgb[k + 2]);
-        }
-    }
-    Layers out;
-    const auto stats = [&](const std::vector<std::vector<Spectrum>>& v,
-                           std::vector<Spectrum>* mean, std::vector<Spectrum>* var) {
-        for (std::size_t p = 0; p < v[0].size(); ++p) {
-            Spectrum m(0.0), s2(0.0);
-            for (const auto& run : v)
-                m += run[p] / static_cast<double>(runs);
-            for (const auto& run : v)
-                s2 += (run[p] - m) * (run[p] - m) / static_cast<double>(runs - 1);
-            mean->push_back(m);
-            var->push_back(s2 / static_cast<double>(runs));
-        }
-    };
-    stats(a, &out.rgb, &out.rgb_var);
-    stats(c, &out.caustic, &out.caustic_var);
-    return out;
-}
-
-// z-tests of the caustic AOV and, when `with_rgb`, the RGB of two independent estimates.
-void expect_layers_agree(const Layers& a, const Layers& b, const std::string& what,
-                         bool with_rgb) {
-    std::vector<Spectrum> d, v, zero(a.rgb.size(), Spectrum(0.0));
-    for (std::size_t p = 0; p < a.rgb.size() && with_rgb; ++p) {
-        d.push_back(a.rgb[p] - b.rgb[p]);
-        v.push_back(a.rgb_var[p] + b.rgb_var[p]);
-    }
-    if (with_rgb)
-        ts::expect_z_match(d, v, zero, what + " RGB");
-    d.clear();
-    v.clear();
-    int lit = 0;
-    for (std::size_t p = 0; p < a.rgb.size(); ++p) {
-        d.push_back(a.caustic[p] - b.caustic[p]);
-        v.push_back(a.caustic_var[p] + b.caustic_var[p]);
-        lit += b.caustic[p][0] > 0.0;
-    }
-    EXPECT_GT(lit, static_cast<int>(a.rgb.size() / 4)) << what << ": caustic barely lit";
-    ts::expect_z_match(d, v, zero, what + " caustic AOV");
-}
-
-RenderSettings settings_of(int spp, std::uint64_t seed, std::uint64_t photons) {
-    RenderSettings s;
-    s.spp = spp;
-    s.seed = seed;
-    s.threads = 2;
-    s.photons_per_pass = photons;
-    s.progress = false;
-    return s;
 }
 
 void check_auto_unbiased(const AutoFixture& f, const char* label) {
