@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "client/cli/bounds_report.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace caustics::cli {
@@ -26,8 +27,11 @@ std::string spec_name(const bounds::TableSpec& spec) {
 std::string describe_keys(const scene::Scene& scene) {
     const bounds::BoundParams params = bounds::bound_params_of(scene);
     std::string out;
+    const std::vector<scene::Chain> planned = bounds::table_chains(scene, nullptr);
     for (scene::Chain chain : scene.effects.chains) {
-        if (chain != scene::Chain::R && chain != scene::Chain::T)
+        // Two-bounce tables are planned (and keyed) only with objects for both vertices.
+        if (table::is_two_bounce(chain) &&
+            std::find(planned.begin(), planned.end(), chain) == planned.end())
             continue;
         for (std::size_t l = 0; l < scene.lights.size(); ++l)
             for (std::size_t r = 0; r < scene.receivers.size(); ++r) {

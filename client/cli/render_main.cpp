@@ -39,6 +39,18 @@ int error(const std::string& message) {
     return 1;
 }
 
+// Returns "chains R, TT" (distinct chains, first-seen order) or "no chain".
+std::string describe_chains(const std::vector<render::CoveredChain>& covered) {
+    std::vector<scene::Chain> seen;
+    std::string out;
+    for (const render::CoveredChain& c : covered)
+        if (std::find(seen.begin(), seen.end(), c.chain) == seen.end()) {
+            seen.push_back(c.chain);
+            out += (out.empty() ? "chains " : ", ") + std::string(scene::chain_name(c.chain));
+        }
+    return out.empty() ? "no chain" : out;
+}
+
 // The files the render reads and writes, for the output checks (cli_outputs.h).
 struct RenderFiles {
     std::vector<NamedPath> inputs;
@@ -180,6 +192,8 @@ int main(int argc, char** argv) {
         if (!made)
             return error(made.error().message);
         light_tracer = std::move(*made);
+        if (options.mode == render::RenderMode::lighttrace && !options.quiet)
+            std::printf("lighttrace: photons follow %s\n", describe_chains(covered).c_str());
     }
     std::uint64_t photons = options.photons;
     if (auto_image) {

@@ -15,6 +15,8 @@ namespace caustics::render {
 std::vector<AreaChain> area_chains(const scene::Scene& scene) {
     std::vector<AreaChain> out;
     for (const scene::Chain chain : bounds::table_chains(scene, nullptr)) {
+        if (table::is_two_bounce(chain))
+            continue;  // one specular vertex only (this estimator's solver)
         std::vector<std::uint32_t> objects;
         for (const int o : bounds::specular_objects_for(scene, chain))
             objects.push_back(static_cast<std::uint32_t>(o));

@@ -32,7 +32,8 @@ struct AreaChain {
 };
 
 // Returns the chains of area lights: every one-bounce chain of bounds::table_chains (the
-// chains point lights get tables for) with its objects, for every area light and
+// chains point lights get tables for; two-bounce chains are left to the light tracer,
+// area_covered_chains) with its objects, for every area light and
 // receiver, in (chain, light, receiver) order.
 std::vector<AreaChain> area_chains(const scene::Scene& scene);
 

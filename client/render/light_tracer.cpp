@@ -81,20 +81,29 @@ std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables) {
 
 std::vector<CoveredChain> covered_chains(const scene::Scene& scene) {
     std::vector<CoveredChain> out;
-    for (const bounds::TablePlan& plan : bounds::plan_tables(scene).tables) {
-        CoveredChain c{plan.chain, plan.light_index, plan.receiver.index, {}};
-        for (const bounds::PlanObject& o : plan.objects)
-            c.objects.push_back(o.object_id);
-        out.push_back(std::move(c));
+    const bounds::ScenePlan plan = bounds::plan_tables(scene);
+    for (const auto* plans : {&plan.tables, &plan.two_bounce})
+        for (const bounds::TablePlan& p : *plans) {
+            CoveredChain c{p.chain, p.light_index, p.receiver.index, {}};
+            for (const bounds::PlanObject& o : p.objects)
+                c.objects.push_back(o.object_id);
+            out.push_back(std::move(c));
+        }
+    // Area lights: every planned chain, two-bounce ones included (no tables either way).
+    for (const scene::Chain chain : bounds::table_chains(scene, nullptr)) {
+        std::vector<std::uint32_t> objects;
+        for (const int o : bounds::specular_objects_for(scene, chain))
+            objects.push_back(static_cast<std::uint32_t>(o));
+        for (std::size_t l = 0; l < scene.area_lights.size(); ++l)
+            for (std::size_t r = 0; r < scene.receivers.size(); ++r)
+                out.push_back(CoveredChain{chain, scene.lights.size() + l, r, objects});
     }
-    for (CoveredChain& c : area_covered_chains(scene))
-        out.push_back(std::move(c));
     return out;
 }
 
 std::vector<CoveredChain> area_covered_chains(const scene::Scene& scene) {
-    // Area lights have no tables; their chains are the same chains, light index after
-    // the point lights.
+    // Area lights have no tables; their chains are the area caustic estimator's
+    // (one-bounce), light index after the point lights.
     std::vector<CoveredChain> out;
     for (const AreaChain& a : area_chains(scene))
         out.push_back(CoveredChain{a.chain, scene.lights.size() + a.light, a.receiver,

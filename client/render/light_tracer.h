@@ -28,9 +28,14 @@
 // interpolated shading normal and its flux is multiplied by fresnel_conductor per
 // channel. A dielectric hit reflects with probability F = fresnel_dielectric and refracts
 // otherwise, the flux unchanged either way (the choice probability cancels F and 1 - F;
-// flux, not radiance, so no eta^2). A photon is dropped as soon as its events (kind and
-// object) are no prefix of a covered chain, or when it lands on a diffuse surface that
-// is not a receiver of a covered chain, or on a receiver's back (unless two-sided).
+// flux, not radiance, so no eta^2; total internal reflection has F = 1, so no T event).
+// A photon is dropped as soon as its events (kind and object) are no prefix of a
+// covered chain, or when it lands on a diffuse surface that is not a receiver of a
+// covered chain, or on a receiver's back (unless two-sided). Two-bounce chains (RR, RT,
+// TR, TT; CONTRACT.md "Admissible vertex") apply the same rule at each vertex, with the
+// incident direction of the segment that arrives there; the segment between the
+// vertices is the traced ray, so whatever it hits first is the next event (the other
+// modes' inner visibility segment), and a third specular hit ends the photon.
 #pragma once
 
 #include <cstddef>
@@ -64,13 +69,17 @@ struct CoveredChain {
 // order.
 std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables);
 
-// Returns the chains of bounds::plan_tables(scene), the tables compute_tables would
-// compute, without computing them. Lighttrace mode uses it (it needs no tables); a unit
-// test keeps it equal to covered_chains(compute_tables()), then the area lights' chains.
+// Returns the chains of bounds::plan_tables(scene) without computing any table: its
+// one-bounce tables (what compute_tables computes; a unit test keeps the two equal), its
+// two-bounce tables (planned, not computed yet), then every chain of
+// bounds::table_chains for every area light and receiver (two-bounce ones included).
+// Lighttrace mode uses it (it needs no tables): it is the one mode that renders
+// two-bounce caustics today.
 std::vector<CoveredChain> covered_chains(const scene::Scene& scene);
 
-// Returns the area lights' chains (area_chains(scene)), light index after the point
-// lights: they need no table.
+// Returns the area lights' chains of the camera-side area estimator (area_chains(scene):
+// one-bounce), light index after the point lights: auto mode's photons add them to the
+// tables' chains.
 std::vector<CoveredChain> area_covered_chains(const scene::Scene& scene);
 
 // The emission cone of one light.

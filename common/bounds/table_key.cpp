@@ -47,10 +47,15 @@ std::string describe_table_key(const TablePlan& plan) {
     for_each_bound_param(plan.params, [&](const BoundParamInfo& info, const auto& value) {
         field(out, info.name, static_cast<double>(value));
     });
+    const bool two_bounce = table::is_two_bounce(plan.chain);
     for (const PlanObject& o : plan.objects) {
         field(out, "object", std::to_string(o.object_id));
         field(out, "mesh", o.mesh_hash.to_hex());
-        if (plan.chain == scene::Chain::T)
+        const bool dielectric = o.material.type == scene::MaterialType::dielectric;
+        // Two-bounce chains: which vertex kind the object holds (RT, TR mix both kinds).
+        if (two_bounce)
+            field(out, "material", dielectric ? "dielectric" : "conductor");
+        if (dielectric)
             field(out, "ior", o.material.ior);
     }
     return out;

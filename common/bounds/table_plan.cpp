@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "common/bounds/table_plan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
+#include <string_view>
 
 #include "common/bounds/table_key.h"
 #include "common/scene/coordinate_limit.h"
@@ -35,9 +37,16 @@ Result<void> check_point(const Vec3& v, const std::string& field) {
 
 Result<void> check_material(const PlanMaterial& m, scene::Chain chain,
                             const std::string& field) {
-    if (chain == scene::Chain::R) {
-        if (m.type != scene::MaterialType::conductor)
-            return bad(field, "an R table needs conductor objects");
+    if (m.type != scene::MaterialType::conductor && m.type != scene::MaterialType::dielectric)
+        return bad(field, "not a specular material (conductor or dielectric)");
+    if (!chain_uses(chain, m.type))
+        return bad(field, std::string(scene::chain_name(chain)[0] == 'R' ? "an " : "a ") +
+                              std::string(scene::chain_name(chain)) + " table needs " +
+                              (chain_uses(chain, scene::MaterialType::conductor)
+                                   ? "conductor"
+                                   : "dielectric") +
+                              " objects");
+    if (m.type == scene::MaterialType::conductor) {
         CAUSTICS_TRY(check_vec(m.eta, field + ".eta"));
         CAUSTICS_TRY(check_vec(m.k, field + ".k"));
         if (!(m.eta.x > 0 && m.eta.y > 0 && m.eta.z > 0))
@@ -45,8 +54,6 @@ Result<void> check_material(const PlanMaterial& m, scene::Chain chain,
         if (!(m.k.x >= 0 && m.k.y >= 0 && m.k.z >= 0))
             return bad(field + ".k", "must be >= 0");
     } else {
-        if (m.type != scene::MaterialType::dielectric)
-            return bad(field, "a T table needs dielectric objects");
         if (!std::isfinite(m.ior) || !(m.ior > 0.0))
             return bad(field + ".ior", "must be finite and > 0");
     }
@@ -82,28 +89,53 @@ TablePlan make_plan(const scene::Scene& scene, const TableSpec& spec, const Boun
 
 }  // namespace
 
+bool chain_uses(scene::Chain chain, scene::MaterialType type) {
+    const std::string_view name = scene::chain_name(chain);
+    switch (type) {
+    case scene::MaterialType::conductor: return name.find('R') != std::string_view::npos;
+    case scene::MaterialType::dielectric: return name.find('T') != std::string_view::npos;
+    case scene::MaterialType::diffuse: return false;
+    }
+    return false;
+}
+
 std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain) {
-    const auto wanted = chain == scene::Chain::R ? scene::MaterialType::conductor
-                                                 : scene::MaterialType::dielectric;
     std::vector<int> out;
     for (std::size_t o = 0; o < scene.objects.size(); ++o)
-        if (scene.material_of(o).type == wanted && !scene.objects[o].receiver)
+        if (chain_uses(chain, scene.material_of(o).type) && !scene.objects[o].receiver)
             out.push_back(static_cast<int>(o));
     return out;
 }
+
+namespace {
+
+// True when `objects` hold a conductor for each R and a dielectric for each T of `chain`.
+bool has_every_vertex_kind(const scene::Scene& scene, scene::Chain chain,
+                           const std::vector<int>& objects) {
+    bool conductor = false, dielectric = false;
+    for (int o : objects) {
+        const scene::MaterialType t = scene.material_of(static_cast<std::size_t>(o)).type;
+        conductor = conductor || t == scene::MaterialType::conductor;
+        dielectric = dielectric || t == scene::MaterialType::dielectric;
+    }
+    return (conductor || !chain_uses(chain, scene::MaterialType::conductor)) &&
+           (dielectric || !chain_uses(chain, scene::MaterialType::dielectric)) &&
+           !objects.empty();
+}
+
+}  // namespace
 
 std::vector<scene::Chain> table_chains(const scene::Scene& scene,
                                        std::vector<std::string>* skipped) {
     std::vector<scene::Chain> out;
     for (scene::Chain chain : scene.effects.chains) {
-        if (table::is_two_bounce(chain)) {
-            if (skipped)
-                skipped->push_back(std::string(scene::chain_name(chain)) +
-                                   ": two-bounce chains are not implemented yet; no table");
+        if (!has_every_vertex_kind(scene, chain, specular_objects_for(scene, chain)))
             continue;
-        }
-        if (!specular_objects_for(scene, chain).empty())
-            out.push_back(chain);
+        out.push_back(chain);
+        if (table::is_two_bounce(chain) && skipped)
+            skipped->push_back(std::string(scene::chain_name(chain)) +
+                               ": two-bounce tables are not computed yet: no table, so "
+                               "only --mode lighttrace renders this chain's caustics");
     }
     return out;
 }
@@ -128,9 +160,10 @@ ScenePlan plan_tables(const scene::Scene& scene) {
     };
     for (scene::Chain chain : table_chains(scene, &out.skipped)) {
         const std::vector<int> objects = specular_objects_for(scene, chain);
+        std::vector<TablePlan>& into = table::is_two_bounce(chain) ? out.two_bounce : out.tables;
         for (std::size_t l = 0; l < scene.lights.size(); ++l)
             for (std::size_t r = 0; r < scene.receivers.size(); ++r)
-                out.tables.push_back(make_plan(
+                into.push_back(make_plan(
                     scene, TableSpec{chain, static_cast<int>(l), static_cast<int>(r)}, params,
                     objects, hash_of));
     }
@@ -150,10 +183,17 @@ std::vector<scene::MeshHash> mesh_hashes_of(const TablePlan& plan) {
     return out;
 }
 
+Result<void> check_computable(const TablePlan& plan) {
+    if (table::is_two_bounce(plan.chain))
+        return bad("chain", std::string(scene::chain_name(plan.chain)) +
+                                ": two-bounce tables are not computed yet (this version "
+                                "computes R and T tables only)");
+    return {};
+}
+
 Result<void> validate_plan(const TablePlan& p) {
-    if (p.chain != scene::Chain::R && p.chain != scene::Chain::T)
-        return bad("chain", std::string(scene::chain_name(p.chain)) +
-                                ": two-bounce chains are not computed yet (R and T only)");
+    if (scene::chain_name(p.chain) == "?")
+        return bad("chain", "unknown chain");
     if (p.light_index > k_max_plan_index)
         return bad("light_index", "above " + std::to_string(k_max_plan_index));
     CAUSTICS_TRY(check_point(p.light_position, "light_position"));
@@ -174,6 +214,18 @@ Result<void> validate_plan(const TablePlan& p) {
         if (k > 0 && o.object_id <= p.objects[k - 1].object_id)
             return bad(field + ".object_id", "object ids must be strictly increasing");
         CAUSTICS_TRY(check_material(o.material, p.chain, field + ".material"));
+    }
+    for (const scene::MaterialType kind :
+         {scene::MaterialType::conductor, scene::MaterialType::dielectric}) {
+        const bool present = std::any_of(p.objects.begin(), p.objects.end(),
+                                         [&](const PlanObject& o) { return o.material.type == kind; });
+        if (chain_uses(p.chain, kind) && !present)
+            return bad("objects", std::string(scene::chain_name(p.chain)) + " needs a " +
+                                      (kind == scene::MaterialType::conductor ? "conductor"
+                                                                              : "dielectric") +
+                                      " object for its " +
+                                      (kind == scene::MaterialType::conductor ? "R" : "T") +
+                                      " vertex");
     }
     if (p.grid_resolution < 1 || p.grid_resolution > k_max_bounds_res)
         return bad("grid_resolution", std::to_string(p.grid_resolution) + " is outside [1, " +

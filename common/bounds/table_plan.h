@@ -71,18 +71,30 @@ struct TablePlan {
 
 // The tables a scene calls for.
 struct ScenePlan {
-    std::vector<TablePlan> tables;     // chain (scene.effects order), light, receiver
-    std::vector<std::string> skipped;  // chains called for that get no table, with reason
+    // One-bounce tables (R, T): what compute_tables computes and a worker requests.
+    std::vector<TablePlan> tables;       // chain (scene.effects order), light, receiver
+    // Two-bounce tables (RR, RT, TR, TT), same order: planned (objects, key) but not
+    // computed yet (issue 12: no pair bounder), so they are neither computed nor sent to
+    // a server; each chain has a line in `skipped`. The light tracer covers them
+    // (render::covered_chains(scene)).
+    std::vector<TablePlan> two_bounce;
+    std::vector<std::string> skipped;    // chains called for that get no table, with reason
 };
 
-// Returns the object ids whose material is the specular kind of a one-bounce chain
-// (R: conductors, T: dielectrics), in object order.
+// Returns true when the object kind `type` may hold a vertex of `chain`: conductors the R
+// vertices, dielectrics the T vertices (CONTRACT.md "Admissible vertex").
+bool chain_uses(scene::Chain chain, scene::MaterialType type);
+
+// Returns the object ids (receivers excluded) whose material may hold a vertex of
+// `chain`, in object order: R conductors, T dielectrics, RR conductors, TT dielectrics,
+// RT and TR both (the union over the two vertices: one tuple space covers them).
 std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain);
 
-// Returns the chains of scene.effects that get tables: the one-bounce chains (R, T) with
-// specular objects, in scene.effects order. Two-bounce chains are appended to `skipped`
-// (when given) with the reason (not implemented yet). plan_tables makes one table per
-// (chain, light, receiver) of these.
+// Returns the chains of scene.effects that get tables (planned), in scene.effects order:
+// every chain with an object for each of its vertex kinds (RT and TR need a conductor
+// and a dielectric). Each two-bounce chain among them is also appended to `skipped` (when
+// given): its tables are not computed yet. plan_tables makes one table per (chain,
+// light, receiver) of these.
 std::vector<scene::Chain> table_chains(const scene::Scene& scene,
                                        std::vector<std::string>* skipped);
 
@@ -91,11 +103,16 @@ std::vector<scene::Chain> table_chains(const scene::Scene& scene,
 TablePlan plan_table(const scene::Scene& scene, const TableSpec& spec,
                      const BoundParams& params);
 
-// Returns the plans of every table the scene calls for: each one-bounce chain (R, T) in
-// scene.effects that has specular objects, for every light and receiver, with
-// bound_params_of(scene); two-bounce chains are listed in `skipped` (not implemented
-// yet). Hashes each specular mesh once. Never fails.
+// Returns the plans of every table the scene calls for: each chain of table_chains, for
+// every light and receiver, with bound_params_of(scene); one-bounce plans in `tables`,
+// two-bounce plans in `two_bounce` (listed in `skipped`: not computed yet). Hashes each
+// specular mesh once. Never fails.
 ScenePlan plan_tables(const scene::Scene& scene);
+
+// Returns success when the bounder can compute `plan` today, else invalid_argument
+// "precompute spec: chain: RR: two-bounce tables are not computed yet ..." (R and T only
+// until the pair bounder lands). The server checks it before it queues a job.
+Result<void> check_computable(const TablePlan& plan);
 
 // Returns the chain and indices of the plan.
 TableSpec spec_of(const TablePlan& plan);
@@ -104,9 +121,10 @@ TableSpec spec_of(const TablePlan& plan);
 std::vector<scene::MeshHash> mesh_hashes_of(const TablePlan& plan);
 
 // Returns success, or invalid_argument "precompute spec: <field>: ..." naming the first
-// bad field: chain not R or T; non-finite numbers; indices above k_max_plan_index;
-// object ids not strictly increasing; no object; a material that does not match the
-// chain (R: conductor, T: dielectric) or is out of range (eta > 0, k >= 0, ior > 0); a
+// bad field: non-finite numbers; indices above k_max_plan_index; object ids not
+// strictly increasing; no object; a material the chain has no vertex for (chain_uses:
+// R, RR conductors; T, TT dielectrics; RT, TR either), no object for one of the chain's
+// vertex kinds, or a material out of range (eta > 0, k >= 0, ior > 0); a
 // degenerate receiver quad; grid resolution outside [1, k_max_bounds_res]; bounding
 // parameters outside their ranges (validate_bound_params).
 Result<void> validate_plan(const TablePlan& plan);

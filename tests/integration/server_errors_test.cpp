@@ -125,6 +125,26 @@ TEST_F(ServerErrors, BadSpecsAreInvalidArgument) {
     expect_still_serving();
 }
 
+// A two-bounce plan (valid: RR over the conductor) is refused with the reason (issue 12: no
+// pair bounder yet), with its mesh missing or uploaded, no job runs, and the server keeps
+// serving.
+TEST_F(ServerErrors, TwoBounceSpecIsRefusedAsNotComputedYet) {
+    v1::PrecomputeSpec spec = spec_of(m_scene, Chain::R);
+    spec.set_chain(v1::CHAIN_RR);
+    for (const bool uploaded : {false, true}) {
+        if (uploaded)
+            upload_missing(*m_stub, m_scene, Chain::R);
+        const grpc::Status st = request_spec(spec);
+        EXPECT_EQ(st.error_code(), StatusCode::INVALID_ARGUMENT) << st.error_message();
+        EXPECT_NE(st.error_message().find("RR: two-bounce tables are not computed yet"),
+                  std::string::npos)
+            << uploaded << ": " << st.error_message();
+    }
+    const v1::GetStatsResponse s = stats(*m_stub);
+    EXPECT_EQ(s.misses() + s.hits(), 0u);  // refused: nothing queued or counted
+    expect_still_serving();
+}
+
 TEST_F(ServerErrors, UnknownMeshIsNotFound) {
     v1::PrecomputeSpec spec = spec_of(m_scene, Chain::R);  // mesh not uploaded
     const grpc::Status st = request_spec(spec);
