@@ -4,7 +4,9 @@ add_library(caustics_test_support STATIC
   forward_oracle.cpp
   path_sampler.cpp
   procedural_meshes.cpp
-  solver_comparison.cpp)
+  solver_comparison.cpp
+  two_vertex_cases.cpp
+  two_vertex_oracle.cpp)
 target_include_directories(caustics_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(caustics_test_support
   PUBLIC caustics_common
