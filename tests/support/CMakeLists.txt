@@ -2,6 +2,7 @@
 # Brute-force oracle for the caustic bound tests (forward map, FD irradiance, sampler).
 add_library(caustics_test_support STATIC
   forward_oracle.cpp
+  photon_oracle.cpp
   path_sampler.cpp
   procedural_meshes.cpp
   solver_comparison.cpp)

@@ -1,0 +1,321 @@
+// SPDX-License-Identifier: Apache-2.0
+// Candidate pairs of a two-bounce chain with staged sound pruning (pair_candidates.h).
+#include "common/bounds/pair_candidates.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cmath>
+
+#include "common/bounds/pair_bvh.h"
+#include "common/bounds/pair_geometry.h"
+#include "common/geometry/triangle.h"
+#include "common/util/check.h"
+#include "common/util/parallel.h"
+
+namespace caustics::bounds {
+
+PairStageCounts& PairStageCounts::operator+=(const PairStageCounts& o) {
+    all += o.all;
+    distinct += o.distinct;
+    facing += o.facing;
+    direction += o.direction;
+    sides += o.sides;
+    half_vector += o.half_vector;
+    domain += o.domain;
+    return *this;
+}
+
+namespace {
+
+using namespace pair_detail;
+
+// The bit pattern of p0, e1, e2: equal keys = the same triangle (a self pair).
+using TriangleKey = std::array<std::uint64_t, 9>;
+TriangleKey key_of(const SpecularTriangle& t) {
+    TriangleKey k{};
+    const Vec3* v[3] = {&t.p0, &t.e1, &t.e2};
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c)
+            k[3 * i + c] = std::bit_cast<std::uint64_t>((*v[i])[c]);
+    return k;
+}
+
+bool degenerate(const SpecularTriangle& t) {
+    return geometry::Triangle{t.p0, t.e1, t.e2}.is_degenerate();
+}
+
+double max_abs(const Vec3& v) {
+    return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+}
+
+// Everything the per-pair tests need that depends on the scene only.
+struct Setup {
+    VertexRule rule1, rule2;
+    Vec3 light{0.0};
+    geometry::Receiver receiver;
+    std::array<Vec3, 4> receiver_corners{};
+    double scale = 1.0;  // coordinate magnitude for the cones' validity
+    int receiver_depth = 3;
+    int domain_depth = 2;
+};
+
+// Vertex 2 on the receiver piece [u0, u0 + size] x [v0, v0 + size]: possible unless the
+// cones exclude it; a piece too wide for a cone is split (up to depth more levels).
+bool receiver_possible(const Setup& s, const Corners& t2, const Cone& prev, const Cone& normal,
+                       double u0, double v0, double size, int depth) {
+    const auto r = receiver_piece(s.receiver.origin, s.receiver.edge_u, s.receiver.edge_v, u0,
+                                  v0, size, size);
+    std::array<Vec3, 12> w;
+    for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t j = 0; j < 3; ++j)
+            w[3 * k + j] = r[k] - t2.p[j];
+    const Cone next = cone_of(w, s.scale);
+    if (next.valid || depth == 0)
+        return !vertex_excluded(s.rule2, prev, next, normal);
+    const double h = 0.5 * size;
+    return receiver_possible(s, t2, prev, normal, u0, v0, h, depth - 1) ||
+           receiver_possible(s, t2, prev, normal, u0 + h, v0, h, depth - 1) ||
+           receiver_possible(s, t2, prev, normal, u0, v0 + h, h, depth - 1) ||
+           receiver_possible(s, t2, prev, normal, u0 + h, v0 + h, h, depth - 1);
+}
+
+// The generalized half-vector test (with cone side rules) at both vertices for x1 in
+// the piece p of t1 and x2 in t2.
+bool piece_possible(const Setup& s, const Corners& p, const Corners& t2, const Cone& normal2) {
+    std::array<Vec3, 3> to_light;
+    std::array<Vec3, 9> to_t2;
+    for (std::size_t i = 0; i < 3; ++i) {
+        to_light[i] = s.light - p.p[i];
+        for (std::size_t j = 0; j < 3; ++j)
+            to_t2[3 * i + j] = t2.p[j] - p.p[i];
+    }
+    const Cone prev1 = cone_of(to_light, s.scale), next1 = cone_of(to_t2, s.scale);
+    const Cone normal1 = cone_of(p.n, 1.0);
+    if (vertex_excluded(s.rule1, prev1, next1, normal1))
+        return false;
+    const Cone prev2{-next1.axis, next1.half, next1.valid};
+    return receiver_possible(s, t2, prev2, normal2, 0.0, 0.0, 1.0, s.receiver_depth);
+}
+
+// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible.
+bool domain_possible(const Setup& s, const Corners& p, const Corners& t2, const Cone& normal2,
+                     int depth) {
+    if (depth == 0)
+        return true;
+    for (const Corners& child : split(p))
+        if (piece_possible(s, child, t2, normal2) &&
+            domain_possible(s, child, t2, normal2, depth - 1))
+            return true;
+    return false;
+}
+
+struct SecondData {
+    std::vector<Corners> corners;
+    std::vector<Range> receiver_side;  // n2 . (x3 - x2)
+    std::vector<Cone> normal;
+    std::vector<Vec3> lo, hi;
+    std::vector<std::uint8_t> ok;
+};
+
+}  // namespace
+
+std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
+                                          std::span<const SpecularTriangle> first_side,
+                                          std::span<const double> first_ior,
+                                          std::span<const SpecularTriangle> second_side,
+                                          std::span<const double> second_ior, const Vec3& light,
+                                          const geometry::Receiver& receiver,
+                                          PairStageCounts* counts) {
+    return candidate_pairs(chain, first_side, first_ior, second_side, second_ior, light,
+                           receiver, PairOptions{}, counts);
+}
+
+std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
+                                          std::span<const SpecularTriangle> first_side,
+                                          std::span<const double> first_ior,
+                                          std::span<const SpecularTriangle> second_side,
+                                          std::span<const double> second_ior, const Vec3& light,
+                                          const geometry::Receiver& receiver,
+                                          const PairOptions& options, PairStageCounts* counts) {
+    PairStageCounts total;
+    if (counts)
+        *counts = total;
+    const bool two_bounce = chain == scene::Chain::RR || chain == scene::Chain::RT ||
+                            chain == scene::Chain::TR || chain == scene::Chain::TT;
+    if (!two_bounce)
+        return {};
+    Setup s;
+    s.rule1.reflect = chain == scene::Chain::RR || chain == scene::Chain::RT;
+    s.rule2.reflect = chain == scene::Chain::RR || chain == scene::Chain::TR;
+    CAUSTICS_CHECK(s.rule1.reflect || first_ior.size() == first_side.size());
+    CAUSTICS_CHECK(s.rule2.reflect || second_ior.size() == second_side.size());
+    s.light = light;
+    s.receiver = receiver;
+    s.receiver_corners =
+        receiver_piece(receiver.origin, receiver.edge_u, receiver.edge_v, 0.0, 0.0, 1.0, 1.0);
+    s.receiver_depth = std::clamp(options.receiver_depth, 0, 6);
+    s.domain_depth = std::clamp(options.domain_depth, 0, 4);
+    const int direction_depth = std::clamp(options.direction_depth, 0, 3);
+    s.scale = max_abs(light);
+    for (const Vec3& r : s.receiver_corners)
+        s.scale = std::max(s.scale, max_abs(r));
+    for (auto list : {first_side, second_side})
+        for (const SpecularTriangle& t : list)
+            s.scale =
+                std::max({s.scale, max_abs(t.p0), max_abs(t.p0 + t.e1), max_abs(t.p0 + t.e2)});
+    const int threads = options.threads > 0 ? options.threads : default_thread_count();
+    const std::size_t n1 = first_side.size(), n2 = second_side.size();
+
+    // Vertex 2, per triangle: corners, receiver side range, normal cone, `facing` flag.
+    SecondData second;
+    second.corners.resize(n2);
+    second.receiver_side.resize(n2);
+    second.normal.resize(n2);
+    second.lo.resize(n2);
+    second.hi.resize(n2);
+    second.ok.assign(n2, 0);
+    parallel_for(n2, threads, [&](std::size_t j, int) {
+        const Corners c = corners_of(second_side[j]);
+        second.corners[j] = c;
+        second.lo[j] = c.lo;
+        second.hi[j] = c.hi;
+        second.receiver_side[j] = facing_range(c, s.receiver_corners);
+        second.normal[j] = cone_of(c.n, 1.0);
+        const bool receiver_ok = !s.rule2.reflect || second.receiver_side[j].hi > 0.0;
+        second.ok[j] = !degenerate(second_side[j]) && receiver_ok;
+    });
+    std::vector<std::uint32_t> usable;
+    for (std::size_t j = 0; j < n2; ++j)
+        if (second.ok[j])
+            usable.push_back(static_cast<std::uint32_t>(j));
+    const Bvh bvh = build_bvh(usable, second.lo, second.hi);
+
+    // Self pairs: second-side triangles sorted by key.
+    std::vector<std::pair<TriangleKey, std::uint32_t>> keys(n2);
+    for (std::size_t j = 0; j < n2; ++j)
+        keys[j] = {key_of(second_side[j]), static_cast<std::uint32_t>(j)};
+    std::sort(keys.begin(), keys.end());
+
+    constexpr std::size_t k_block = 16;
+    const std::size_t blocks = (n1 + k_block - 1) / k_block;
+    std::vector<std::vector<TrianglePair>> block_pairs(blocks);
+    std::vector<PairStageCounts> block_counts(blocks);
+    std::atomic<std::size_t> done{0};
+    parallel_for(blocks, threads, [&](std::size_t b, int) {
+        PairStageCounts& c = block_counts[b];
+        std::vector<std::pair<std::uint32_t, std::uint64_t>> stack;
+        std::vector<Corners> pieces;
+        std::vector<DirectionBox> dirs;
+        const std::size_t end = std::min(n1, (b + 1) * k_block);
+        for (std::size_t i = b * k_block; i < end; ++i) {
+            const SpecularTriangle& tri = first_side[i];
+            const TriangleKey key = key_of(tri);
+            const auto self = std::equal_range(
+                keys.begin(), keys.end(), std::pair<TriangleKey, std::uint32_t>{key, 0},
+                [](const auto& x, const auto& y) { return x.first < y.first; });
+            std::uint64_t self_ok = 0;
+            for (auto it = self.first; it != self.second; ++it)
+                self_ok += second.ok[it->second];
+            c.all += n2;
+            c.distinct += n2 - static_cast<std::uint64_t>(self.second - self.first);
+            const Corners c1 = corners_of(tri);
+            VertexRule rule1 = s.rule1;
+            if (!rule1.reflect)
+                rule1.ior = first_ior[i];
+            const std::array<Vec3, 1> light_point{s.light};
+            const Range light_side = facing_range(c1, light_point);
+            // Direction pieces: 4^depth sub-triangles of t1 with their d1 boxes.
+            pieces.assign(1, c1);
+            for (int d = 0; d < direction_depth; ++d) {
+                std::vector<Corners> next;
+                for (const Corners& p : pieces)
+                    for (const Corners& q : split(p))
+                        next.push_back(q);
+                pieces.swap(next);
+            }
+            dirs.clear();
+            std::uint64_t mask = 0;
+            for (std::size_t k = 0; k < pieces.size(); ++k) {
+                dirs.push_back(outgoing_box(pieces[k], s.light, rule1));
+                if (!dirs.back().empty)
+                    mask |= std::uint64_t{1} << k;
+            }
+            const bool ok =
+                !degenerate(tri) && mask != 0 && (!rule1.reflect || light_side.hi > 0.0);
+            if (!ok)
+                continue;
+            c.facing += usable.size() - self_ok;
+            if (bvh.nodes.empty())
+                continue;
+            Setup si = s;
+            si.rule1 = rule1;
+            stack.assign(1, {0u, mask});
+            while (!stack.empty()) {
+                const auto [index, alive] = stack.back();
+                stack.pop_back();
+                const BvhNode& node = bvh.nodes[index];
+                std::uint64_t m = 0;
+                for (std::size_t k = 0; k < pieces.size(); ++k)
+                    if ((alive >> k & 1) &&
+                        ray_may_meet(pieces[k].lo, pieces[k].hi, dirs[k], node.lo, node.hi))
+                        m |= std::uint64_t{1} << k;
+                if (m == 0)
+                    continue;
+                if (node.count == 0) {
+                    stack.push_back({node.first, m});
+                    stack.push_back({node.first + 1, m});
+                    continue;
+                }
+                for (std::uint32_t q = node.first; q < node.first + node.count; ++q) {
+                    const std::uint32_t j = bvh.items[q];
+                    if (key_of(second_side[j]) == key)
+                        continue;  // self pair (not counted after `distinct`)
+                    bool hit = false;
+                    for (std::size_t k = 0; k < pieces.size() && !hit; ++k)
+                        hit = (m >> k & 1) && ray_may_meet(pieces[k].lo, pieces[k].hi, dirs[k],
+                                                           second.lo[j], second.hi[j]);
+                    if (!hit)
+                        continue;
+                    ++c.direction;
+                    const Corners& c2 = second.corners[j];
+                    VertexRule rule2 = s.rule2;
+                    if (!rule2.reflect)
+                        rule2.ior = second_ior[j];
+                    si.rule2 = rule2;
+                    if (sides_excluded(rule1, light_side, facing_range(c1, c2.p)) ||
+                        sides_excluded(rule2, facing_range(c2, c1.p), second.receiver_side[j]))
+                        continue;
+                    ++c.sides;
+                    if (!piece_possible(si, c1, c2, second.normal[j]))
+                        continue;
+                    ++c.half_vector;
+                    if (!domain_possible(si, c1, c2, second.normal[j], si.domain_depth))
+                        continue;
+                    ++c.domain;
+                    block_pairs[b].push_back({static_cast<std::uint32_t>(i), j});
+                }
+            }
+        }
+        std::sort(block_pairs[b].begin(), block_pairs[b].end());
+        const std::size_t finished = done.fetch_add(end - b * k_block) + (end - b * k_block);
+        if (options.on_progress)
+            options.on_progress(finished, n1);
+    });
+
+    std::size_t size = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        total += block_counts[b];
+        size += block_pairs[b].size();
+    }
+    std::vector<TrianglePair> pairs;
+    pairs.reserve(size);
+    for (auto& block : block_pairs)
+        pairs.insert(pairs.end(), block.begin(), block.end());
+    if (counts)
+        *counts = total;
+    return pairs;
+}
+
+}  // namespace caustics::bounds
