@@ -4,6 +4,7 @@ caustics_add_unit_test(unit_bounds_tests
   hard_cases_test.cpp
   mesh_conservativeness_test.cpp
   pair_candidates_test.cpp
+  pair_geometry_test.cpp
   table_compute_test.cpp
   table_key_pin_test.cpp)
 target_link_libraries(unit_bounds_tests PRIVATE caustics_test_support)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
@@ -263,6 +264,95 @@ TEST(PairCandidatesOracle, FacingMirrorsRR) {
     for (const TrianglePair& p : c.candidates)
         EXPECT_NE(p.first, p.second);
     EXPECT_EQ(c.counts.distinct, c.counts.all - s.tris.size());
+}
+
+// §8.1 grazing light: the light 0.05 in front of mirror A's plane, so the light plane
+// cuts the curved shading normals of many of A's triangles (lit on part of the triangle
+// only); the `facing` stage must keep them.
+TEST(PairCandidatesOracle, GrazingLightOnMirrorRR) {
+    const PairScene s =
+        make_scene("grazing mirrors",
+                   {{grid_mirror(-1.0, 1.0, 8), PhotonMaterial::conductor, 1.0},
+                    {grid_mirror(1.0, -1.0, 8), PhotonMaterial::conductor, 1.0}},
+                   Vec3(-0.95, 2.9, 0.3), floor_receiver());
+    const auto paths = trace_photons(s, k_photons, 22);
+    const ChainCheck c = check_chain(s, paths, Chain::RR);
+    EXPECT_EQ(c.missing, 0u);
+    EXPECT_GE(c.distinct_pairs, 50u);
+}
+
+// Coarser options (no pieces, no receiver split, no domain stage) and one thread: still
+// sound, never fewer candidates than the defaults, and the default result does not depend
+// on the thread count.
+TEST(PairCandidatesOracle, OptionsAndThreads) {
+    const PairScene s = make_scene(
+        "ball320 ior 1.50",
+        {{load_mesh("ball320.obj", Vec3(0.0, 1.2, 0.0)), PhotonMaterial::dielectric, 1.5}},
+        Vec3(0.3, 5.0, -0.4), floor_receiver());
+    const auto paths = trace_photons(s, k_photons, 17);
+    bounds::PairOptions one_thread;
+    one_thread.threads = 1;
+    const ChainCheck base = check_chain(s, paths, Chain::TT, one_thread);
+    bounds::PairOptions two;
+    two.threads = 2;
+    const ChainCheck parallel = check_chain(s, paths, Chain::TT, two);
+    EXPECT_EQ(base.candidates, parallel.candidates);
+    EXPECT_EQ(base.counts.half_vector, parallel.counts.half_vector);
+    bounds::PairOptions coarse;
+    coarse.direction_depth = 0;
+    coarse.receiver_depth = 0;
+    coarse.domain_depth = 0;
+    const ChainCheck c = check_chain(s, paths, Chain::TT, coarse);
+    EXPECT_EQ(base.missing, 0u);
+    EXPECT_EQ(c.missing, 0u);
+    EXPECT_GE(base.distinct_pairs, 100u);
+    EXPECT_EQ(c.counts.domain, c.counts.half_vector);  // no domain stage
+    EXPECT_GE(c.counts.direction, base.counts.direction);
+    EXPECT_GE(c.counts.domain, base.counts.domain);
+}
+
+// R and T alone are not two-bounce chains: no pairs, zero counts.
+TEST(PairCandidatesOracle, SingleBounceChainsGiveNothing) {
+    const geometry::Mesh m = grid_mirror(0.0, 1.0, 2);
+    std::vector<SpecularTriangle> tris;
+    for (std::size_t t = 0; t < m.triangle_count(); ++t)
+        tris.push_back(bounds::specular_triangle_of(m, t));
+    const std::vector<double> ior(tris.size(), 1.5);
+    PairStageCounts counts;
+    counts.all = 7;
+    for (Chain chain : {Chain::R, Chain::T}) {
+        EXPECT_TRUE(bounds::candidate_pairs(chain, tris, ior, tris, ior, Vec3(1, 1, 0),
+                                            floor_receiver(), &counts)
+                        .empty());
+        EXPECT_EQ(counts.all, 0u);
+    }
+}
+
+// §8.12: zero-area and non-finite triangles are skipped (no pair holds them, no NaN
+// reaches a test), the others still pair up.
+TEST(PairCandidatesOracle, DegenerateAndNonFiniteTrianglesSkipped) {
+    const geometry::Mesh a = grid_mirror(-1.0, 1.0, 2), b = grid_mirror(1.0, -1.0, 2);
+    std::vector<SpecularTriangle> tris;
+    for (const geometry::Mesh* m : {&a, &b})
+        for (std::size_t t = 0; t < m->triangle_count(); ++t)
+            tris.push_back(bounds::specular_triangle_of(*m, t));
+    const std::size_t good = tris.size();
+    SpecularTriangle zero = tris[0];
+    zero.e2 = 2.0 * zero.e1;  // collinear corners
+    SpecularTriangle nan = tris[1];
+    nan.p0.x = std::nan("");
+    SpecularTriangle inf = tris[2];
+    inf.e1.y = std::numeric_limits<double>::infinity();
+    tris.insert(tris.end(), {zero, nan, inf});
+    PairStageCounts counts;
+    const auto pairs = bounds::candidate_pairs(Chain::RR, tris, {}, tris, {},
+                                               Vec3(-0.3, 3.0, 0.2), floor_receiver(), &counts);
+    EXPECT_FALSE(pairs.empty());
+    for (const TrianglePair& p : pairs) {
+        EXPECT_LT(p.first, good);
+        EXPECT_LT(p.second, good);
+    }
+    EXPECT_LE(counts.facing, static_cast<std::uint64_t>(good * good));
 }
 
 // A glass sheet (one interface, normals up, y = 2) and a vertical mirror at x = 1.2
