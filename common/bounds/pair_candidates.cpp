@@ -42,8 +42,14 @@ TriangleKey key_of(const SpecularTriangle& t) {
     return k;
 }
 
+bool finite(const Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Zero area (no flux) or a non-finite corner or normal: skipped.
 bool degenerate(const SpecularTriangle& t) {
-    return geometry::Triangle{t.p0, t.e1, t.e2}.is_degenerate();
+    return !finite(t.p0) || !finite(t.n0) || !finite(t.dn1) || !finite(t.dn2) ||
+           geometry::Triangle{t.p0, t.e1, t.e2}.is_degenerate();
 }
 
 double max_abs(const Vec3& v) {
