@@ -8,6 +8,7 @@
 
 #include "common/bounds/bound_params.h"
 #include "common/bounds/chain_polynomials.h"
+#include "common/bounds/leaf_splat.h"
 #include "common/geometry/receiver.h"
 #include "common/scene/effects.h"
 
@@ -26,14 +27,6 @@ struct TriangleStats {
     int max_depth = 0;
 
     TriangleStats& operator+=(const TriangleStats& o);
-};
-
-// One (cell, bound) pair of a triangle: the bound of the sum of E over all of the
-// triangle's admissible paths to any point of cell (i, j).
-struct CellBound {
-    std::int32_t i = 0;
-    std::int32_t j = 0;
-    double bound = 0.0;
 };
 
 // The chain-specific inputs of one triangle.

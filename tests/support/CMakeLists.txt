@@ -3,6 +3,7 @@
 add_library(caustics_test_support STATIC
   forward_oracle.cpp
   path_sampler.cpp
+  pair_trace_oracle.cpp
   procedural_meshes.cpp
   solver_comparison.cpp)
 target_include_directories(caustics_test_support PUBLIC ${PROJECT_SOURCE_DIR})
