@@ -7,6 +7,7 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <utility>
 
 #include "common/bounds/pair_bvh.h"
 #include "common/bounds/pair_geometry.h"
@@ -67,10 +68,12 @@ struct Setup {
     int domain_depth = 2;
 };
 
-// Vertex 2 on the receiver piece [u0, u0 + size] x [v0, v0 + size]: possible unless the
-// cones exclude it; a piece too wide for a cone is split (up to depth more levels).
-bool receiver_possible(const Setup& s, const Corners& t2, const Cone& prev, const Cone& normal,
-                       double u0, double v0, double size, int depth) {
+// Appends the cones of x3 - x2 (x2 in t2) over the receiver piece [u0, u0 + size] x
+// [v0, v0 + size], split into 4 where the cone is too wide (invalid), down to `depth`
+// more levels (an invalid cone is kept at the last level: it rules nothing out). They
+// depend on t2 only, so they are built once per vertex-2 triangle.
+void receiver_cones(const Setup& s, const Corners& t2, double u0, double v0, double size,
+                    int depth, std::vector<Cone>& out) {
     const auto r = receiver_piece(s.receiver.origin, s.receiver.edge_u, s.receiver.edge_v, u0,
                                   v0, size, size);
     std::array<Vec3, 12> w;
@@ -78,52 +81,55 @@ bool receiver_possible(const Setup& s, const Corners& t2, const Cone& prev, cons
         for (std::size_t j = 0; j < 3; ++j)
             w[3 * k + j] = r[k] - t2.p[j];
     const Cone next = cone_of(w, s.scale);
-    if (next.valid || depth == 0)
-        return !vertex_excluded(s.rule2, prev, next, normal);
+    if (next.valid || depth == 0) {
+        out.push_back(next);
+        return;
+    }
     const double h = 0.5 * size;
-    return receiver_possible(s, t2, prev, normal, u0, v0, h, depth - 1) ||
-           receiver_possible(s, t2, prev, normal, u0 + h, v0, h, depth - 1) ||
-           receiver_possible(s, t2, prev, normal, u0, v0 + h, h, depth - 1) ||
-           receiver_possible(s, t2, prev, normal, u0 + h, v0 + h, h, depth - 1);
+    receiver_cones(s, t2, u0, v0, h, depth - 1, out);
+    receiver_cones(s, t2, u0 + h, v0, h, depth - 1, out);
+    receiver_cones(s, t2, u0, v0 + h, h, depth - 1, out);
+    receiver_cones(s, t2, u0 + h, v0 + h, h, depth - 1, out);
 }
+
+// Per vertex-2 triangle: what the per-pair tests reuse.
+struct Second {
+    Corners corners;
+    Range receiver_side;  // n2 . (x3 - x2)
+    Cone normal;
+    std::vector<Cone> receiver;  // receiver_cones
+};
 
 // The generalized half-vector test (with cone side rules) at both vertices for x1 in
 // the piece p of t1 and x2 in t2.
-bool piece_possible(const Setup& s, const Corners& p, const Corners& t2, const Cone& normal2) {
+bool piece_possible(const Setup& s, const Corners& p, const Second& t2) {
     std::array<Vec3, 3> to_light;
     std::array<Vec3, 9> to_t2;
     for (std::size_t i = 0; i < 3; ++i) {
         to_light[i] = s.light - p.p[i];
         for (std::size_t j = 0; j < 3; ++j)
-            to_t2[3 * i + j] = t2.p[j] - p.p[i];
+            to_t2[3 * i + j] = t2.corners.p[j] - p.p[i];
     }
     const Cone prev1 = cone_of(to_light, s.scale), next1 = cone_of(to_t2, s.scale);
     const Cone normal1 = cone_of(p.n, 1.0);
     if (vertex_excluded(s.rule1, prev1, next1, normal1))
         return false;
     const Cone prev2{-next1.axis, next1.half, next1.valid};
-    return receiver_possible(s, t2, prev2, normal2, 0.0, 0.0, 1.0, s.receiver_depth);
-}
-
-// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible.
-bool domain_possible(const Setup& s, const Corners& p, const Corners& t2, const Cone& normal2,
-                     int depth) {
-    if (depth == 0)
-        return true;
-    for (const Corners& child : split(p))
-        if (piece_possible(s, child, t2, normal2) &&
-            domain_possible(s, child, t2, normal2, depth - 1))
+    for (const Cone& next2 : t2.receiver)
+        if (!vertex_excluded(s.rule2, prev2, next2, t2.normal))
             return true;
     return false;
 }
 
-struct SecondData {
-    std::vector<Corners> corners;
-    std::vector<Range> receiver_side;  // n2 . (x3 - x2)
-    std::vector<Cone> normal;
-    std::vector<Vec3> lo, hi;
-    std::vector<std::uint8_t> ok;
-};
+// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible.
+bool domain_possible(const Setup& s, const Corners& p, const Second& t2, int depth) {
+    if (depth == 0)
+        return true;
+    for (const Corners& child : split(p))
+        if (piece_possible(s, child, t2) && domain_possible(s, child, t2, depth - 1))
+            return true;
+    return false;
+}
 
 }  // namespace
 
@@ -174,29 +180,27 @@ std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
     const int threads = options.threads > 0 ? options.threads : default_thread_count();
     const std::size_t n1 = first_side.size(), n2 = second_side.size();
 
-    // Vertex 2, per triangle: corners, receiver side range, normal cone, `facing` flag.
-    SecondData second;
-    second.corners.resize(n2);
-    second.receiver_side.resize(n2);
-    second.normal.resize(n2);
-    second.lo.resize(n2);
-    second.hi.resize(n2);
-    second.ok.assign(n2, 0);
+    // Vertex 2, per triangle: corners, receiver side range, cones, `facing` flag.
+    std::vector<Second> second(n2);
+    std::vector<Vec3> second_lo(n2), second_hi(n2);
+    std::vector<std::uint8_t> second_ok(n2, 0);
     parallel_for(n2, threads, [&](std::size_t j, int) {
-        const Corners c = corners_of(second_side[j]);
-        second.corners[j] = c;
-        second.lo[j] = c.lo;
-        second.hi[j] = c.hi;
-        second.receiver_side[j] = facing_range(c, s.receiver_corners);
-        second.normal[j] = cone_of(c.n, 1.0);
-        const bool receiver_ok = !s.rule2.reflect || second.receiver_side[j].hi > 0.0;
-        second.ok[j] = !degenerate(second_side[j]) && receiver_ok;
+        Second& t2 = second[j];
+        t2.corners = corners_of(second_side[j]);
+        second_lo[j] = t2.corners.lo;
+        second_hi[j] = t2.corners.hi;
+        t2.receiver_side = facing_range(t2.corners, s.receiver_corners);
+        t2.normal = cone_of(t2.corners.n, 1.0);
+        const bool receiver_ok = !s.rule2.reflect || t2.receiver_side.hi > 0.0;
+        second_ok[j] = !degenerate(second_side[j]) && receiver_ok;
+        if (second_ok[j])
+            receiver_cones(s, t2.corners, 0.0, 0.0, 1.0, s.receiver_depth, t2.receiver);
     });
     std::vector<std::uint32_t> usable;
     for (std::size_t j = 0; j < n2; ++j)
-        if (second.ok[j])
+        if (second_ok[j])
             usable.push_back(static_cast<std::uint32_t>(j));
-    const Bvh bvh = build_bvh(usable, second.lo, second.hi);
+    const Bvh bvh = build_bvh(usable, second_lo, second_hi);
 
     // Self pairs: second-side triangles sorted by key.
     std::vector<std::pair<TriangleKey, std::uint32_t>> keys(n2);
@@ -210,7 +214,9 @@ std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
     std::vector<PairStageCounts> block_counts(blocks);
     std::atomic<std::size_t> done{0};
     parallel_for(blocks, threads, [&](std::size_t b, int) {
-        PairStageCounts& c = block_counts[b];
+        // Local results, stored once at the end (no false sharing between workers).
+        PairStageCounts c;
+        std::vector<TrianglePair> found;
         std::vector<std::pair<std::uint32_t, std::uint64_t>> stack;
         std::vector<Corners> pieces;
         std::vector<DirectionBox> dirs;
@@ -223,7 +229,7 @@ std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
                 [](const auto& x, const auto& y) { return x.first < y.first; });
             std::uint64_t self_ok = 0;
             for (auto it = self.first; it != self.second; ++it)
-                self_ok += second.ok[it->second];
+                self_ok += second_ok[it->second];
             c.all += n2;
             c.distinct += n2 - static_cast<std::uint64_t>(self.second - self.first);
             const Corners c1 = corners_of(tri);
@@ -281,30 +287,33 @@ std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
                     bool hit = false;
                     for (std::size_t k = 0; k < pieces.size() && !hit; ++k)
                         hit = (m >> k & 1) && ray_may_meet(pieces[k].lo, pieces[k].hi, dirs[k],
-                                                           second.lo[j], second.hi[j]);
+                                                           second_lo[j], second_hi[j]);
                     if (!hit)
                         continue;
                     ++c.direction;
-                    const Corners& c2 = second.corners[j];
+                    const Second& t2 = second[j];
+                    const Corners& c2 = t2.corners;
                     VertexRule rule2 = s.rule2;
                     if (!rule2.reflect)
                         rule2.ior = second_ior[j];
                     si.rule2 = rule2;
                     if (sides_excluded(rule1, light_side, facing_range(c1, c2.p)) ||
-                        sides_excluded(rule2, facing_range(c2, c1.p), second.receiver_side[j]))
+                        sides_excluded(rule2, facing_range(c2, c1.p), t2.receiver_side))
                         continue;
                     ++c.sides;
-                    if (!piece_possible(si, c1, c2, second.normal[j]))
+                    if (!piece_possible(si, c1, t2))
                         continue;
                     ++c.half_vector;
-                    if (!domain_possible(si, c1, c2, second.normal[j], si.domain_depth))
+                    if (!domain_possible(si, c1, t2, si.domain_depth))
                         continue;
                     ++c.domain;
-                    block_pairs[b].push_back({static_cast<std::uint32_t>(i), j});
+                    found.push_back({static_cast<std::uint32_t>(i), j});
                 }
             }
         }
-        std::sort(block_pairs[b].begin(), block_pairs[b].end());
+        std::sort(found.begin(), found.end());
+        block_pairs[b] = std::move(found);
+        block_counts[b] = c;
         const std::size_t finished = done.fetch_add(end - b * k_block) + (end - b * k_block);
         if (options.on_progress)
             options.on_progress(finished, n1);

@@ -188,8 +188,20 @@ Cone cone_of(std::span<const Vec3> vectors, double scale) {
     if (!(len > 1e-6))
         return cone;
     cone.axis = sum / len;
-    for (const Vec3& v : vectors)
-        cone.half = std::max(cone.half, angle(cone.axis, v));
+    // The widest vector by tan(angle) = |A x v| / (A . v) (monotone below pi/2, accurate
+    // for small angles, unlike a cosine), then one atan2 for its angle.
+    double best_s = 0.0, best_c = 1.0;
+    for (const Vec3& v : vectors) {
+        const double c = glm::dot(cone.axis, v);
+        if (!(c > 0.0))
+            return cone;  // pi/2 or more from the axis
+        const double sn = glm::length(glm::cross(cone.axis, v));
+        if (sn * best_c > best_s * c) {
+            best_s = sn;
+            best_c = c;
+        }
+    }
+    cone.half = std::atan2(best_s, best_c);
     cone.valid = cone.half < k_half_pi - 1e-6;
     return cone;
 }

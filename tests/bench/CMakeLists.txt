@@ -57,3 +57,11 @@ add_test(NAME accuracy_time_smoke
           --build ${PROJECT_BINARY_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/perf-smoke
           --meshes ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(accuracy_time_smoke PROPERTIES LABELS "bench;smoke")
+
+# Two-bounce pair pruning (issue 12): candidate_pairs on a glass mesh in the Slab set-up,
+# pairs per stage and CPU seconds. Smoke test: one repetition on slab.obj.
+add_executable(caustics-pair-bench pair_bench.cpp)
+target_link_libraries(caustics-pair-bench PRIVATE caustics_common caustics_warnings)
+add_test(NAME pair_bench_smoke
+  COMMAND caustics-pair-bench ${CAUSTICS_TEST_MESHES_DIR}/slab.obj --reps 1)
+set_tests_properties(pair_bench_smoke PROPERTIES LABELS "bench;smoke")
