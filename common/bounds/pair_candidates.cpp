@@ -66,6 +66,7 @@ struct Setup {
     double scale = 1.0;  // coordinate magnitude for the cones' validity
     int receiver_depth = 3;
     int domain_depth = 2;
+    int second_domain_depth = 1;
 };
 
 // Appends the cones of x3 - x2 (x2 in t2) over the receiver piece [u0, u0 + size] x
@@ -102,13 +103,14 @@ struct Second {
 
 // The generalized half-vector test (with cone side rules) at both vertices for x1 in
 // the piece p of t1 and x2 in t2.
-bool piece_possible(const Setup& s, const Corners& p, const Second& t2) {
+bool piece_possible(const Setup& s, const Corners& p, const Corners& q, const Cone& normal2,
+                    const Second& t2) {
     std::array<Vec3, 3> to_light;
     std::array<Vec3, 9> to_t2;
     for (std::size_t i = 0; i < 3; ++i) {
         to_light[i] = s.light - p.p[i];
         for (std::size_t j = 0; j < 3; ++j)
-            to_t2[3 * i + j] = t2.corners.p[j] - p.p[i];
+            to_t2[3 * i + j] = q.p[j] - p.p[i];
     }
     const Cone prev1 = cone_of(to_light, s.scale), next1 = cone_of(to_t2, s.scale);
     const Cone normal1 = cone_of(p.n, 1.0);
@@ -116,15 +118,33 @@ bool piece_possible(const Setup& s, const Corners& p, const Second& t2) {
         return false;
     const Cone prev2{-next1.axis, next1.half, next1.valid};
     for (const Cone& next2 : t2.receiver)
-        if (!vertex_excluded(s.rule2, prev2, next2, t2.normal))
+        if (!vertex_excluded(s.rule2, prev2, next2, normal2))
             return true;
     return false;
 }
 
-// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible.
-bool domain_possible(const Setup& s, const Corners& p, const Second& t2, int depth) {
+bool piece_possible(const Setup& s, const Corners& p, const Second& t2) {
+    return piece_possible(s, p, t2.corners, t2.normal, t2);
+}
+
+// The domain stage, second part: some sub-triangle q of t2's piece (down to `depth` more
+// levels) is possible with the piece p of t1 (t2's receiver cones hold q's directions).
+bool second_domain_possible(const Setup& s, const Corners& p, const Corners& q,
+                            const Second& t2, int depth) {
     if (depth == 0)
         return true;
+    for (const Corners& child : split(q))
+        if (piece_possible(s, p, child, cone_of(child.n, 1.0), t2) &&
+            second_domain_possible(s, p, child, t2, depth - 1))
+            return true;
+    return false;
+}
+
+// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible,
+// then with some sub-triangle of t2 (down to s.second_domain_depth levels).
+bool domain_possible(const Setup& s, const Corners& p, const Second& t2, int depth) {
+    if (depth == 0)
+        return second_domain_possible(s, p, t2.corners, t2, s.second_domain_depth);
     for (const Corners& child : split(p))
         if (piece_possible(s, child, t2) && domain_possible(s, child, t2, depth - 1))
             return true;
@@ -169,6 +189,7 @@ std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
         receiver_piece(receiver.origin, receiver.edge_u, receiver.edge_v, 0.0, 0.0, 1.0, 1.0);
     s.receiver_depth = std::clamp(options.receiver_depth, 0, 6);
     s.domain_depth = std::clamp(options.domain_depth, 0, 4);
+    s.second_domain_depth = std::clamp(options.second_domain_depth, 0, 3);
     const int direction_depth = std::clamp(options.direction_depth, 0, 3);
     s.scale = max_abs(light);
     for (const Vec3& r : s.receiver_corners)

@@ -34,7 +34,8 @@
 //                whole triangles (rotation invariant, no frames); the receiver quad is
 //                split (up to 4^receiver_depth pieces) until a piece is possible
 //   domain       the same test on sub-triangles of t1 (up to 4^domain_depth, §4.4 with
-//                the pieces kept separate, §7 #22): the pair survives if one piece does
+//                the pieces kept separate, §7 #22), each paired with sub-triangles of t2
+//                (up to 4^second_domain_depth): the pair survives if one piece pair does
 // The result is sorted by (first, second). Work is parallel over t1 (all cores by
 // default); memory is O(|first| + |second| + result): pairs are never materialized.
 #pragma once
@@ -72,10 +73,11 @@ struct TrianglePair {
 };
 
 struct PairOptions {
-    int threads = 0;          // 0: all cores
-    int direction_depth = 1;  // t1 split into 4^depth pieces for the d1 boxes (0..3)
-    int receiver_depth = 3;   // receiver split up to 4^depth for the half-vector test
-    int domain_depth = 2;     // 0: no domain stage (domain = half_vector)
+    int threads = 0;              // 0: all cores
+    int direction_depth = 1;      // t1 split into 4^depth pieces for the d1 boxes (0..3)
+    int receiver_depth = 3;       // receiver split up to 4^depth for the half-vector test
+    int domain_depth = 2;         // 0: no domain stage (domain = half_vector)
+    int second_domain_depth = 1;  // then t2 split into up to 4^depth pieces (0: not split)
     // Called with (t1 done, total) from worker threads (concurrently; thread-safe).
     std::function<void(std::size_t done, std::size_t total)> on_progress;
 };

@@ -5,6 +5,7 @@
 // and the load average. A measurement, never a timed test.
 //   caustics-pair-bench MESH.obj [--chain TT|RR|RT|TR] [--ior X] [--threads N] [--reps N]
 //                       [--direction-depth D] [--receiver-depth D] [--domain-depth D]
+//                       [--second-domain-depth D]
 // RT/TR/RR use the mesh at both vertices with the R vertex taken as a conductor.
 #include <chrono>
 #include <cstdio>
@@ -39,7 +40,7 @@ int usage() {
     std::fprintf(stderr,
                  "usage: caustics-pair-bench MESH.obj [--chain TT|RR|RT|TR] [--ior X] "
                  "[--threads N] [--reps N] [--direction-depth D] [--receiver-depth D] "
-                 "[--domain-depth D]\n");
+                 "[--domain-depth D] [--second-domain-depth D]\n");
     return 2;
 }
 
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
             options.receiver_depth = std::atoi(value().c_str());
         else if (arg == "--domain-depth")
             options.domain_depth = std::atoi(value().c_str());
+        else if (arg == "--second-domain-depth")
+            options.second_domain_depth = std::atoi(value().c_str());
         else if (arg == "-h" || arg == "--help")
             return usage(), 0;
         else if (!arg.empty() && arg[0] != '-' && path.empty())
