@@ -302,6 +302,7 @@ TEST(PairCandidatesOracle, OptionsAndThreads) {
     coarse.direction_depth = 0;
     coarse.receiver_depth = 0;
     coarse.domain_depth = 0;
+    coarse.second_domain_depth = 0;
     const ChainCheck c = check_chain(s, paths, Chain::TT, coarse);
     EXPECT_EQ(base.missing, 0u);
     EXPECT_EQ(c.missing, 0u);
