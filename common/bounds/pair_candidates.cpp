@@ -11,6 +11,7 @@
 
 #include "common/bounds/pair_bvh.h"
 #include "common/bounds/pair_geometry.h"
+#include "common/bounds/pair_piece_tests.h"
 #include "common/geometry/triangle.h"
 #include "common/util/check.h"
 #include "common/util/parallel.h"
@@ -55,100 +56,6 @@ bool degenerate(const SpecularTriangle& t) {
 
 double max_abs(const Vec3& v) {
     return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
-}
-
-// Everything the per-pair tests need that depends on the scene only.
-struct Setup {
-    VertexRule rule1, rule2;
-    Vec3 light{0.0};
-    geometry::Receiver receiver;
-    std::array<Vec3, 4> receiver_corners{};
-    double scale = 1.0;  // coordinate magnitude for the cones' validity
-    int receiver_depth = 3;
-    int domain_depth = 2;
-    int second_domain_depth = 1;
-};
-
-// Appends the cones of x3 - x2 (x2 in t2) over the receiver piece [u0, u0 + size] x
-// [v0, v0 + size], split into 4 where the cone is too wide (invalid), down to `depth`
-// more levels (an invalid cone is kept at the last level: it rules nothing out). They
-// depend on t2 only, so they are built once per vertex-2 triangle.
-void receiver_cones(const Setup& s, const Corners& t2, double u0, double v0, double size,
-                    int depth, std::vector<Cone>& out) {
-    const auto r = receiver_piece(s.receiver.origin, s.receiver.edge_u, s.receiver.edge_v, u0,
-                                  v0, size, size);
-    std::array<Vec3, 12> w;
-    for (std::size_t k = 0; k < 4; ++k)
-        for (std::size_t j = 0; j < 3; ++j)
-            w[3 * k + j] = r[k] - t2.p[j];
-    const Cone next = cone_of(w, s.scale);
-    if (next.valid || depth == 0) {
-        out.push_back(next);
-        return;
-    }
-    const double h = 0.5 * size;
-    receiver_cones(s, t2, u0, v0, h, depth - 1, out);
-    receiver_cones(s, t2, u0 + h, v0, h, depth - 1, out);
-    receiver_cones(s, t2, u0, v0 + h, h, depth - 1, out);
-    receiver_cones(s, t2, u0 + h, v0 + h, h, depth - 1, out);
-}
-
-// Per vertex-2 triangle: what the per-pair tests reuse.
-struct Second {
-    Corners corners;
-    Range receiver_side;  // n2 . (x3 - x2)
-    Cone normal;
-    std::vector<Cone> receiver;  // receiver_cones
-};
-
-// The generalized half-vector test (with cone side rules) at both vertices for x1 in
-// the piece p of t1 and x2 in t2.
-bool piece_possible(const Setup& s, const Corners& p, const Corners& q, const Cone& normal2,
-                    const Second& t2) {
-    std::array<Vec3, 3> to_light;
-    std::array<Vec3, 9> to_t2;
-    for (std::size_t i = 0; i < 3; ++i) {
-        to_light[i] = s.light - p.p[i];
-        for (std::size_t j = 0; j < 3; ++j)
-            to_t2[3 * i + j] = q.p[j] - p.p[i];
-    }
-    const Cone prev1 = cone_of(to_light, s.scale), next1 = cone_of(to_t2, s.scale);
-    const Cone normal1 = cone_of(p.n, 1.0);
-    if (vertex_excluded(s.rule1, prev1, next1, normal1))
-        return false;
-    const Cone prev2{-next1.axis, next1.half, next1.valid};
-    for (const Cone& next2 : t2.receiver)
-        if (!vertex_excluded(s.rule2, prev2, next2, normal2))
-            return true;
-    return false;
-}
-
-bool piece_possible(const Setup& s, const Corners& p, const Second& t2) {
-    return piece_possible(s, p, t2.corners, t2.normal, t2);
-}
-
-// The domain stage, second part: some sub-triangle q of t2's piece (down to `depth` more
-// levels) is possible with the piece p of t1 (t2's receiver cones hold q's directions).
-bool second_domain_possible(const Setup& s, const Corners& p, const Corners& q,
-                            const Second& t2, int depth) {
-    if (depth == 0)
-        return true;
-    for (const Corners& child : split(q))
-        if (piece_possible(s, p, child, cone_of(child.n, 1.0), t2) &&
-            second_domain_possible(s, p, child, t2, depth - 1))
-            return true;
-    return false;
-}
-
-// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible,
-// then with some sub-triangle of t2 (down to s.second_domain_depth levels).
-bool domain_possible(const Setup& s, const Corners& p, const Second& t2, int depth) {
-    if (depth == 0)
-        return second_domain_possible(s, p, t2.corners, t2, s.second_domain_depth);
-    for (const Corners& child : split(p))
-        if (piece_possible(s, child, t2) && domain_possible(s, child, t2, depth - 1))
-            return true;
-    return false;
 }
 
 }  // namespace
