@@ -3,6 +3,7 @@
 add_library(caustics_test_support STATIC
   forward_oracle.cpp
   photon_oracle.cpp
+  photon_scene.cpp
   path_sampler.cpp
   procedural_meshes.cpp
   solver_comparison.cpp)

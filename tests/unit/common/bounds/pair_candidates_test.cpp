@@ -12,7 +12,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -21,9 +20,8 @@
 #include "common/bounds/pair_candidates.h"
 #include "common/geometry/mesh.h"
 #include "common/geometry/transform.h"
-#include "common/scene/obj_loader.h"
-#include "common/util/parallel.h"
 #include "tests/support/photon_oracle.h"
+#include "tests/support/photon_scene.h"
 #include "tests/support/procedural_meshes.h"
 
 namespace caustics {
@@ -37,104 +35,23 @@ using testing::PhotonMaterial;
 using testing::PhotonPath;
 using testing::PhotonTriangle;
 
-struct SceneObject {
-    geometry::Mesh mesh;
-    PhotonMaterial material = PhotonMaterial::dielectric;
-    double ior = 1.5;
-};
-
-// A photon scene and the same triangles in the bounder's edge form (same order).
-struct PairScene {
-    std::string name;
-    Vec3 light{0.0};
-    geometry::Receiver receiver;
-    std::vector<PhotonTriangle> photon;
-    std::vector<SpecularTriangle> tris;
-    Vec3 lo{1e300}, hi{-1e300};
-};
-
-// The floor y = 0, x, z in [-3, 3], facing +y (edge_u x edge_v = +y).
-geometry::Receiver floor_receiver() {
-    return geometry::Receiver{Vec3(-3.0, 0.0, -3.0), Vec3(0.0, 0.0, 6.0), Vec3(6.0, 0.0, 0.0)};
-}
-
-PairScene make_scene(const std::string& name, const std::vector<SceneObject>& objects,
-                     const Vec3& light, const geometry::Receiver& receiver) {
-    PairScene s;
-    s.name = name;
-    s.light = light;
-    s.receiver = receiver;
-    for (const SceneObject& o : objects) {
-        const auto ids = testing::append_mesh(s.photon, o.mesh, o.material, o.ior);
-        for (std::uint32_t t : ids) {
-            s.tris.push_back(bounds::specular_triangle_of(o.mesh, t));
-            for (int k = 0; k < 3; ++k) {
-                s.lo = glm::min(s.lo, o.mesh.position(t, k));
-                s.hi = glm::max(s.hi, o.mesh.position(t, k));
-            }
-        }
-    }
-    return s;
-}
-
 geometry::Mesh load_mesh(const std::string& file, const Vec3& offset) {
-    auto mesh = scene::load_obj(std::string(CAUSTICS_TEST_MESHES) + "/" + file);
-    if (!mesh)
-        throw std::runtime_error(mesh.error().message);
-    geometry::apply_transform(*mesh, geometry::Transform::translate(offset));
-    return std::move(*mesh);
+    return testing::load_translated(std::string(CAUSTICS_TEST_MESHES) + "/" + file, offset);
 }
 
-// A planar res x res grid mirror in the plane x = x0 (y in [0.5, 2.5], z in [-1, 1]),
-// facing `facing` (+1: +x) with curved shading normals (a convex bulge); g along them.
-geometry::Mesh grid_mirror(double x0, double facing, int res) {
-    auto vertex = [&](int i, int j, Vec3& p, Vec3& n) {
-        const double y = 0.5 + 2.0 * i / res, z = -1.0 + 2.0 * j / res;
-        p = Vec3(x0, y, z);
-        n = glm::normalize(Vec3(facing, 0.25 * (y - 1.5), 0.25 * z));
-    };
-    std::vector<testing::SpecularTriangle> tris;
-    for (int i = 0; i < res; ++i)
-        for (int j = 0; j < res; ++j) {
-            Vec3 p[4], n[4];
-            vertex(i, j, p[0], n[0]);
-            vertex(i + 1, j, p[1], n[1]);
-            vertex(i, j + 1, p[2], n[2]);
-            vertex(i + 1, j + 1, p[3], n[3]);
-            testing::SpecularTriangle a{{p[0], p[1], p[2]}, {n[0], n[1], n[2]}};
-            testing::SpecularTriangle b{{p[1], p[3], p[2]}, {n[1], n[3], n[2]}};
-            for (auto* t : {&a, &b})
-                if (glm::dot(t->geometric_normal(), Vec3(facing, 0, 0)) < 0.0) {
-                    std::swap(t->p[1], t->p[2]);
-                    std::swap(t->n[1], t->n[2]);
-                }
-            tris.push_back(a);
-            tris.push_back(b);
-        }
-    return testing::mesh_from_triangles(tris, "grid_mirror");
-}
+using testing::floor_receiver;
+using testing::grid_mirror;
+using testing::make_scene;
+using testing::PairScene;
 
-// Traces `count` photons (seeded, in parallel) towards the scene's bounding sphere.
+// Photons with the weaker conductor rule (a superset of paths) and visibility 1 on the
+// last segment (as the tables take it).
 std::vector<PhotonPath> trace_photons(const PairScene& s, std::size_t count,
                                       std::uint64_t seed) {
-    const Vec3 centre = 0.5 * (s.lo + s.hi);
-    const double radius = 0.5 * glm::length(s.hi - s.lo) * 1.01;
-    std::vector<PhotonPath> paths(count);
-    constexpr std::size_t k_chunk = 1000;
-    parallel_for(
-        (count + k_chunk - 1) / k_chunk, default_thread_count(), [&](std::size_t c, int) {
-            std::mt19937_64 rng(seed * 1000003 + c);
-            std::uniform_real_distribution<double> xi(0.0, 1.0);
-            for (std::size_t k = c * k_chunk; k < std::min(count, (c + 1) * k_chunk); ++k) {
-                const Vec3 d = testing::direction_towards_sphere(s.light, centre, radius,
-                                                                 xi(rng), xi(rng));
-                testing::PhotonOptions options;
-                options.geometric_side_rule = false;     // the weaker rule: a superset of paths
-                options.last_segment_unoccluded = true;  // visibility 1, as the tables
-                paths[k] = testing::trace_photon(s.photon, s.light, d, s.receiver, options);
-            }
-        });
-    return paths;
+    testing::PhotonOptions options;
+    options.geometric_side_rule = false;
+    options.last_segment_unoccluded = true;
+    return testing::trace_photons(s, count, seed, options);
 }
 
 struct ChainCheck {
