@@ -27,7 +27,9 @@ constexpr int k_max_pending = 24;
 struct Candidate {
     pair_detail::InjectivityTest test;
     long group = 0;
-    bool failed = false;
+    bool failed_rectangle = false;  // the rectangle test failed on some terminal box
+    bool failed_convex = false;     // the convex test failed on a box meeting T1
+    bool failed() const { return failed_rectangle && failed_convex; }
 };
 
 struct Node {
@@ -95,6 +97,46 @@ bool coplanar(const SpecularTriangle& t1, const SpecularTriangle& t2) {
     return true;
 }
 
+// Levels of extra subdivision of a terminal box on which a pending test fails (the
+// enclosure of a large discarded box is often too loose to pass).
+constexpr int k_refine_levels = 2;
+
+// Checks the pending tests of `node`'s ancestors on `box` (a terminal box or a piece of
+// one) with Jacobian enclosure j; where the outermost test still alive fails, the box is
+// split and its pieces checked instead, up to `levels` times.
+void check_pending(const PairSetup& setup, const Box& box, const math::Taylor1 j[2][2],
+                   const Node& node, std::vector<Candidate>* candidates, int levels) {
+    const bool meets_triangle = box.u0 + box.v0 <= 1.0;
+    bool outermost_fails = false, first_alive = true;
+    bool fail_rect[k_max_pending] = {}, fail_conv[k_max_pending] = {};
+    for (int k = 0; k < node.pending_count; ++k) {
+        const Candidate& c = (*candidates)[static_cast<std::size_t>(node.pending[k])];
+        if (c.failed())
+            continue;
+        fail_rect[k] = !c.failed_rectangle && !pair_detail::passes_rectangle(c.test, j);
+        fail_conv[k] = meets_triangle && !c.failed_convex &&
+                       !pair_detail::passes_convex(c.test, j);
+        if (first_alive)
+            outermost_fails = fail_rect[k] || fail_conv[k];
+        first_alive = false;
+    }
+    if (outermost_fails && levels > 0) {
+        const double hu = box.du * 0.5, hv = box.dv * 0.5;
+        for (int q = 0; q < 4; ++q) {
+            const Box piece{box.u0 + (q & 1 ? hu : 0.0), box.v0 + (q & 2 ? hv : 0.0), hu, hv};
+            math::Taylor1 jp[2][2];
+            pair_detail::jacobian_on_box(setup, piece, jp);
+            check_pending(setup, piece, jp, node, candidates, levels - 1);
+        }
+        return;
+    }
+    for (int k = 0; k < node.pending_count; ++k) {
+        Candidate& c = (*candidates)[static_cast<std::size_t>(node.pending[k])];
+        c.failed_rectangle = c.failed_rectangle || fail_rect[k];
+        c.failed_convex = c.failed_convex || fail_conv[k];
+    }
+}
+
 void run_pass(const PairSetup& setup, int res, const BoundParams& params,
               const PairConstants& pc, bool certify, long* next_group,
               std::vector<SplatLeaf>* leaves, PairStats* st) {
@@ -124,11 +166,13 @@ void run_pass(const PairSetup& setup, int res, const BoundParams& params,
             child_template.depth = node.depth + 1;
             child_template.group = group;
             if (certify && group < 0 && node.pending_count < k_max_pending) {
-                const auto test = pair_detail::injectivity_test_of(v.jacobian);
+                auto test = pair_detail::injectivity_test_of(v.jacobian);
+                if (test.det_sign == 0)
+                    test = pair_detail::injectivity_test_at_centre(setup, node.box);
                 if (test.det_sign != 0) {
                     child_template.pending[child_template.pending_count++] =
                         static_cast<int>(candidates.size());
-                    candidates.push_back(Candidate{test, (*next_group)++, false});
+                    candidates.push_back(Candidate{test, (*next_group)++});
                 }
             }
             const double hu = node.box.du * 0.5, hv = node.box.dv * 0.5;
@@ -141,11 +185,7 @@ void run_pass(const PairSetup& setup, int res, const BoundParams& params,
             continue;
         }
         // A terminal box: every pending test of its ancestors must hold on it.
-        for (int k = 0; k < node.pending_count; ++k) {
-            Candidate& c = candidates[static_cast<std::size_t>(node.pending[k])];
-            if (!c.failed && !pair_detail::passes(c.test, v.jacobian))
-                c.failed = true;
-        }
+        check_pending(setup, node.box, v.jacobian, node, &candidates, k_refine_levels);
         if (v.action == BoxAction::discard) {
             ++st->discarded;
             continue;
@@ -176,7 +216,7 @@ void run_pass(const PairSetup& setup, int res, const BoundParams& params,
         long group = pl.group;
         for (int k = 0; k < pl.pending_count; ++k) {
             const auto id = static_cast<std::size_t>(pl.pending[k]);
-            if (!candidates[id].failed) {
+            if (!candidates[id].failed()) {
                 group = candidates[id].group;
                 used[id] = 1;
                 break;

@@ -51,13 +51,52 @@ InjectivityTest injectivity_test_of(const math::Taylor1 j[2][2]) {
     return t;
 }
 
-bool passes(const InjectivityTest& t, const math::Taylor1 j[2][2]) {
-    if (t.det_sign == 0)
-        return false;
+InjectivityTest injectivity_test_at_centre(const PairSetup& setup, const Box& box) {
+    using DD = solve::detail::Dual<double>;
+    const PairValues<DD> g = evaluate_pair(setup, DD{box.u0 + 0.5 * box.du, 1.0, 0.0},
+                                           DD{box.v0 + 0.5 * box.dv, 0.0, 1.0});
+    const Taylor1 j[2][2] = {{math::taylor_constant(g.u3.du), math::taylor_constant(g.u3.dv)},
+                             {math::taylor_constant(g.v3.du), math::taylor_constant(g.v3.dv)}};
+    for (const auto& row : j)
+        for (const Taylor1& x : row)
+            if (!std::isfinite(x.c))
+                return {};
+    return injectivity_test_of(j);
+}
+
+namespace {
+
+bool jacobian_finite(const math::Taylor1 j[2][2]) {
     for (int r = 0; r < 2; ++r)
         for (int k = 0; k < 2; ++k)
             if (!finite(math::range(j[r][k])))
                 return false;  // undefined somewhere on the box (or unbounded)
+    return true;
+}
+
+}  // namespace
+
+bool passes_convex(const InjectivityTest& t, const math::Taylor1 j[2][2]) {
+    if (t.det_sign == 0 || !jacobian_finite(j))
+        return false;
+    // M = sign(det J0) adj(J0), K = M J; sym(K) > 0 iff K00 > 0, K11 > 0 and
+    // 4 K00 K11 - (K01 + K10)^2 > 0.
+    const double s = t.det_sign;
+    const double m00 = s * t.m[1][1], m01 = -s * t.m[0][1];
+    const double m10 = -s * t.m[1][0], m11 = s * t.m[0][0];
+    const Taylor1 k00 = j[0][0] * m00 + j[1][0] * m01;
+    const Taylor1 k01 = j[0][1] * m00 + j[1][1] * m01;
+    const Taylor1 k10 = j[0][0] * m10 + j[1][0] * m11;
+    const Taylor1 k11 = j[0][1] * m10 + j[1][1] * m11;
+    if (!(math::range(k00).lower() > 0.0) || !(math::range(k11).lower() > 0.0))
+        return false;
+    const Taylor1 off = k01 + k10;
+    return math::range(k00 * k11 * 4.0 - off * off).lower() > 0.0;
+}
+
+bool passes_rectangle(const InjectivityTest& t, const math::Taylor1 j[2][2]) {
+    if (t.det_sign == 0 || !jacobian_finite(j))
+        return false;
     const Interval det = math::range(j[0][0] * j[1][1] - j[0][1] * j[1][0]);
     if (!(t.det_sign > 0 ? det.lower() > 0.0 : det.upper() < 0.0))
         return false;
@@ -68,17 +107,45 @@ bool passes(const InjectivityTest& t, const math::Taylor1 j[2][2]) {
     return k11.lower() > 0.0;
 }
 
+namespace {
+
+// The box on its own (J0 from its own enclosure). The box meets the triangle here.
+bool certified_alone(const math::Taylor1 j[2][2]) {
+    const InjectivityTest t = injectivity_test_of(j);
+    return passes_rectangle(t, j) || passes_convex(t, j);
+}
+
+}  // namespace
+
+namespace {
+
+// The composite map on the box, widened by one ulp (children's corners are rounded
+// sums): Taylor models of every quantity and of its (u1, v1)-derivatives.
+PairValues<D> evaluate_box(const PairSetup& setup, const Box& box, Interval* u, Interval* v) {
+    *u = Interval(math::next_down(box.u0), math::next_up(box.u0 + box.du));
+    *v = Interval(math::next_down(box.v0), math::next_up(box.v0 + box.dv));
+    const Taylor1 one = math::taylor_constant(1.0), zero = math::taylor_constant(0.0);
+    return evaluate_pair(setup, D{math::taylor_variable(u->lower(), u->upper(), true), one, zero},
+                         D{math::taylor_variable(v->lower(), v->upper(), false), zero, one});
+}
+
+}  // namespace
+
+void jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]) {
+    Interval u, v;
+    const PairValues<D> f = evaluate_box(setup, box, &u, &v);
+    out[0][0] = f.u3.du;
+    out[0][1] = f.u3.dv;
+    out[1][0] = f.v3.du;
+    out[1][1] = f.v3.dv;
+}
+
 PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
                                 const PairConstants& pc, const BoundParams& params,
                                 bool try_certify) {
     PairBoxVerdict out;
-    // The box, widened by one ulp (children's corners are rounded sums).
-    const Interval u(math::next_down(box.u0), math::next_up(box.u0 + box.du));
-    const Interval v(math::next_down(box.v0), math::next_up(box.v0 + box.dv));
-    const Taylor1 one = math::taylor_constant(1.0), zero = math::taylor_constant(0.0);
-    const PairValues<D> f = evaluate_pair(
-        setup, D{math::taylor_variable(u.lower(), u.upper(), true), one, zero},
-        D{math::taylor_variable(v.lower(), v.upper(), false), zero, one});
+    Interval u, v;
+    const PairValues<D> f = evaluate_box(setup, box, &u, &v);
     // Jacobian d(u3, v3) / d(u1, v1) on the box (also for discarded boxes: a pending
     // injectivity certificate of an ancestor needs it on every part of its box).
     const Taylor1 j[2][2] = {{f.u3.du, f.u3.dv}, {f.v3.du, f.v3.dv}};
@@ -130,7 +197,7 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
         if (can_split) {
             out.action = BoxAction::split;
             // Certify before splitting, so the box's leaves share one sub-domain.
-            out.certified = try_certify && det_definite && passes(injectivity_test_of(j), j);
+            out.certified = try_certify && det_definite && certified_alone(j);
             return out;
         }
         if (!resolved)
@@ -153,7 +220,7 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
             out.value_min = k / (r3_max * det_max);  // drives alpha only
             if (!std::isfinite(out.value_min) || out.value_min < 0.0)
                 out.value_min = 0.0;
-            out.certified = try_certify && passes(injectivity_test_of(j), j);
+            out.certified = try_certify && certified_alone(j);
         }
     }
     const double area = clipped_length(out.u3) * clipped_length(out.v3);

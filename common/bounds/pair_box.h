@@ -36,23 +36,38 @@ struct PairBoxVerdict {
     math::Taylor1 jacobian[2][2];
 };
 
-// The Gale-Nikaido test (Math. Annalen 159, 1965; as box_analysis.h certify_injective):
-// a C^1 map whose Jacobian J is a P-matrix on a whole closed rectangle is injective
-// there; M F with a constant invertible M is injective iff F is. With M = J0^T
-// (J0 = m, any fixed matrix, here a box centre's Jacobian), M J is a P-matrix iff
-// c0 . J e0 > 0, c1 . J e1 > 0 (c_k the columns of J0) and det J has the sign of det J0.
-// The condition may be checked piecewise: it holds on a rectangle iff it holds on each
-// piece of a partition of it, with the same M.
+// Injectivity certificates of the map F = (u3, v3) on a region of (u1, v1), from a
+// fixed matrix J0 (a Jacobian near the region's centre; any J0 is valid):
+//  * rectangle (Gale-Nikaido, Math. Annalen 159, 1965; as box_analysis.h
+//    certify_injective): with M = J0^T, M J is a P-matrix, i.e. c0 . J e0 > 0,
+//    c1 . J e1 > 0 (c_k the columns of J0) and det J has the sign of det J0, everywhere
+//    on a closed rectangle => F injective on it (M F is, M being invertible);
+//  * convex: with M = sign(det J0) adj(J0) (a positive multiple of J0^-1), the
+//    symmetric part of M J positive definite everywhere on a convex set D => F
+//    injective on D ((x - y)^T M (F(x) - F(y)) = integral of (x - y)^T M J (x - y) > 0).
+//    Used with D = (rectangle) n (T1's triangle u1, v1 >= 0, u1 + v1 <= 1), so boxes
+//    beyond the triangle need not pass.
+// Both conditions may be checked piecewise, with the same J0, on the boxes of a
+// partition (of the rectangle, resp. of boxes covering D).
 struct InjectivityTest {
-    double m[2][2] = {};
-    int det_sign = 0;  // sign of det m (0: unusable)
+    double m[2][2] = {};  // J0
+    int det_sign = 0;     // sign of det J0 (0: unusable)
 };
 InjectivityTest injectivity_test_of(const math::Taylor1 j[2][2]);
-// True if the condition holds on the whole box whose Jacobian enclosure is j.
-bool passes(const InjectivityTest& test, const math::Taylor1 j[2][2]);
+// The test with J0 = the exact Jacobian at the box's centre (double forward-mode
+// derivatives), for boxes whose enclosure is unbounded.
+InjectivityTest injectivity_test_at_centre(const PairSetup& setup, const Box& box);
+// True if the rectangle (Gale-Nikaido) condition holds on the whole box whose Jacobian
+// enclosure is j.
+bool passes_rectangle(const InjectivityTest& test, const math::Taylor1 j[2][2]);
+// True if the convex-set condition holds on the whole box whose Jacobian enclosure is j.
+bool passes_convex(const InjectivityTest& test, const math::Taylor1 j[2][2]);
+
+// The enclosure of d(u3, v3) / d(u1, v1) on `box` alone (certificate refinement).
+void jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]);
 
 // Decides what to do with `box` in the pass described by `setup`. `try_certify`: test
-// injectivity (skipped when an ancestor is certified).
+// injectivity of the box on its own (skipped when an ancestor is certified).
 PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
                                 const PairConstants& constants, const BoundParams& params,
                                 bool try_certify);
