@@ -5,7 +5,9 @@ add_library(caustics_test_support STATIC
   path_sampler.cpp
   pair_trace_oracle.cpp
   procedural_meshes.cpp
-  solver_comparison.cpp)
+  solver_comparison.cpp
+  two_vertex_cases.cpp
+  two_vertex_oracle.cpp)
 target_include_directories(caustics_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(caustics_test_support
   PUBLIC caustics_common
