@@ -3,7 +3,6 @@
 add_library(caustics_test_support STATIC
   forward_oracle.cpp
   path_sampler.cpp
-  pair_trace_oracle.cpp
   procedural_meshes.cpp
   solver_comparison.cpp
   two_vertex_cases.cpp

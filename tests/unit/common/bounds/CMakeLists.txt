@@ -5,6 +5,7 @@ caustics_add_unit_test(unit_bounds_tests
   mesh_conservativeness_test.cpp
   pair_check.cpp
   pair_conservativeness_test.cpp
+  pair_random_test.cpp
   table_compute_test.cpp
   table_key_pin_test.cpp)
 target_link_libraries(unit_bounds_tests PRIVATE caustics_test_support)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Conservativeness of bound_pair (two-bounce chains) against forward-traced paths
-// (tests/support/pair_trace_oracle.h, plain double ray geometry): on random
+// (tests/support/two_vertex_oracle.h, plain double ray geometry): on random
 // path-carrying pairs of the shared meshes (TT through one closed glass mesh) and of
 // scenes built here (RR: two facing curved mirrors; RT, TR: a curved mirror and a curved
 // glass sheet), every admissible path must find an entry of its pair at its cell with
@@ -29,17 +29,16 @@ BoundParams cheap() {
     return p;
 }
 
-ct::PairOracleSetup setup(const Vec3& light, const geometry::Receiver& rc, int res,
-                          ct::SpecularEvent e1, ct::SpecularEvent e2, double ior1 = 1.5,
-                          double ior2 = 1.5) {
-    ct::PairOracleSetup s;
+ct::TwoVertexSetup setup(const Vec3& light, const geometry::Receiver& rc,
+                         ct::SpecularEvent e1, ct::SpecularEvent e2, double ior1 = 1.5,
+                         double ior2 = 1.5) {
+    ct::TwoVertexSetup s;
     s.light = light;
     s.receiver = rc;
-    s.res = res;
-    s.first = e1;
-    s.second = e2;
-    s.ior1 = ior1;
-    s.ior2 = ior2;
+    s.first.event = e1;
+    s.second.event = e2;
+    s.first.ior = ior1;
+    s.second.ior = ior2;
     return s;
 }
 
@@ -59,7 +58,7 @@ PairOutcome run_glass_mesh(const std::string& label, const std::string& file,
     c.first = *mesh;
     c.second = *mesh;
     c.chain = scene::Chain::TT;
-    c.setup = setup(light, rc, 128, k_t, k_t, ior, ior);
+    c.setup = setup(light, rc, k_t, k_t, ior, ior);
     c.params = cheap();
     c.pairs = pairs;
     c.seed = seed;
@@ -122,7 +121,7 @@ PairOutcome run_two_sheets(const std::string& label, scene::Chain chain,
     c.second = second;
     c.same_mesh = false;
     c.chain = chain;
-    c.setup = setup(light, rc, 128, e1, e2, 1.5, 1.5);
+    c.setup = setup(light, rc, e1, e2, 1.5, 1.5);
     c.params = cheap();
     c.pairs = 40;
     c.samples_per_pair = 6000;
