@@ -1,0 +1,357 @@
+// SPDX-License-Identifier: Apache-2.0
+// Candidate pairs of a two-bounce chain with staged sound pruning (pair_candidates.h).
+#include "common/bounds/pair_candidates.h"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <bit>
+#include <cmath>
+#include <utility>
+
+#include "common/bounds/pair_bvh.h"
+#include "common/bounds/pair_geometry.h"
+#include "common/geometry/triangle.h"
+#include "common/util/check.h"
+#include "common/util/parallel.h"
+
+namespace caustics::bounds {
+
+PairStageCounts& PairStageCounts::operator+=(const PairStageCounts& o) {
+    all += o.all;
+    distinct += o.distinct;
+    facing += o.facing;
+    direction += o.direction;
+    sides += o.sides;
+    half_vector += o.half_vector;
+    domain += o.domain;
+    return *this;
+}
+
+namespace {
+
+using namespace pair_detail;
+
+// The bit pattern of p0, e1, e2: equal keys = the same triangle (a self pair).
+using TriangleKey = std::array<std::uint64_t, 9>;
+TriangleKey key_of(const SpecularTriangle& t) {
+    TriangleKey k{};
+    const Vec3* v[3] = {&t.p0, &t.e1, &t.e2};
+    for (int i = 0; i < 3; ++i)
+        for (int c = 0; c < 3; ++c)
+            k[3 * i + c] = std::bit_cast<std::uint64_t>((*v[i])[c]);
+    return k;
+}
+
+bool finite(const Vec3& v) {
+    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// Zero area (no flux) or a non-finite corner or normal: skipped.
+bool degenerate(const SpecularTriangle& t) {
+    return !finite(t.p0) || !finite(t.n0) || !finite(t.dn1) || !finite(t.dn2) ||
+           geometry::Triangle{t.p0, t.e1, t.e2}.is_degenerate();
+}
+
+double max_abs(const Vec3& v) {
+    return std::max({std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)});
+}
+
+// Everything the per-pair tests need that depends on the scene only.
+struct Setup {
+    VertexRule rule1, rule2;
+    Vec3 light{0.0};
+    geometry::Receiver receiver;
+    std::array<Vec3, 4> receiver_corners{};
+    double scale = 1.0;  // coordinate magnitude for the cones' validity
+    int receiver_depth = 3;
+    int domain_depth = 2;
+    int second_domain_depth = 1;
+};
+
+// Appends the cones of x3 - x2 (x2 in t2) over the receiver piece [u0, u0 + size] x
+// [v0, v0 + size], split into 4 where the cone is too wide (invalid), down to `depth`
+// more levels (an invalid cone is kept at the last level: it rules nothing out). They
+// depend on t2 only, so they are built once per vertex-2 triangle.
+void receiver_cones(const Setup& s, const Corners& t2, double u0, double v0, double size,
+                    int depth, std::vector<Cone>& out) {
+    const auto r = receiver_piece(s.receiver.origin, s.receiver.edge_u, s.receiver.edge_v, u0,
+                                  v0, size, size);
+    std::array<Vec3, 12> w;
+    for (std::size_t k = 0; k < 4; ++k)
+        for (std::size_t j = 0; j < 3; ++j)
+            w[3 * k + j] = r[k] - t2.p[j];
+    const Cone next = cone_of(w, s.scale);
+    if (next.valid || depth == 0) {
+        out.push_back(next);
+        return;
+    }
+    const double h = 0.5 * size;
+    receiver_cones(s, t2, u0, v0, h, depth - 1, out);
+    receiver_cones(s, t2, u0 + h, v0, h, depth - 1, out);
+    receiver_cones(s, t2, u0, v0 + h, h, depth - 1, out);
+    receiver_cones(s, t2, u0 + h, v0 + h, h, depth - 1, out);
+}
+
+// Per vertex-2 triangle: what the per-pair tests reuse.
+struct Second {
+    Corners corners;
+    Range receiver_side;  // n2 . (x3 - x2)
+    Cone normal;
+    std::vector<Cone> receiver;  // receiver_cones
+};
+
+// The generalized half-vector test (with cone side rules) at both vertices for x1 in
+// the piece p of t1 and x2 in t2.
+bool piece_possible(const Setup& s, const Corners& p, const Corners& q, const Cone& normal2,
+                    const Second& t2) {
+    std::array<Vec3, 3> to_light;
+    std::array<Vec3, 9> to_t2;
+    for (std::size_t i = 0; i < 3; ++i) {
+        to_light[i] = s.light - p.p[i];
+        for (std::size_t j = 0; j < 3; ++j)
+            to_t2[3 * i + j] = q.p[j] - p.p[i];
+    }
+    const Cone prev1 = cone_of(to_light, s.scale), next1 = cone_of(to_t2, s.scale);
+    const Cone normal1 = cone_of(p.n, 1.0);
+    if (vertex_excluded(s.rule1, prev1, next1, normal1))
+        return false;
+    const Cone prev2{-next1.axis, next1.half, next1.valid};
+    for (const Cone& next2 : t2.receiver)
+        if (!vertex_excluded(s.rule2, prev2, next2, normal2))
+            return true;
+    return false;
+}
+
+bool piece_possible(const Setup& s, const Corners& p, const Second& t2) {
+    return piece_possible(s, p, t2.corners, t2.normal, t2);
+}
+
+// The domain stage, second part: some sub-triangle q of t2's piece (down to `depth` more
+// levels) is possible with the piece p of t1 (t2's receiver cones hold q's directions).
+bool second_domain_possible(const Setup& s, const Corners& p, const Corners& q,
+                            const Second& t2, int depth) {
+    if (depth == 0)
+        return true;
+    for (const Corners& child : split(q))
+        if (piece_possible(s, p, child, cone_of(child.n, 1.0), t2) &&
+            second_domain_possible(s, p, child, t2, depth - 1))
+            return true;
+    return false;
+}
+
+// The domain stage: some sub-triangle of p (down to `depth` more levels) is possible,
+// then with some sub-triangle of t2 (down to s.second_domain_depth levels).
+bool domain_possible(const Setup& s, const Corners& p, const Second& t2, int depth) {
+    if (depth == 0)
+        return second_domain_possible(s, p, t2.corners, t2, s.second_domain_depth);
+    for (const Corners& child : split(p))
+        if (piece_possible(s, child, t2) && domain_possible(s, child, t2, depth - 1))
+            return true;
+    return false;
+}
+
+}  // namespace
+
+std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
+                                          std::span<const SpecularTriangle> first_side,
+                                          std::span<const double> first_ior,
+                                          std::span<const SpecularTriangle> second_side,
+                                          std::span<const double> second_ior, const Vec3& light,
+                                          const geometry::Receiver& receiver,
+                                          PairStageCounts* counts) {
+    return candidate_pairs(chain, first_side, first_ior, second_side, second_ior, light,
+                           receiver, PairOptions{}, counts);
+}
+
+std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
+                                          std::span<const SpecularTriangle> first_side,
+                                          std::span<const double> first_ior,
+                                          std::span<const SpecularTriangle> second_side,
+                                          std::span<const double> second_ior, const Vec3& light,
+                                          const geometry::Receiver& receiver,
+                                          const PairOptions& options, PairStageCounts* counts) {
+    PairStageCounts total;
+    if (counts)
+        *counts = total;
+    const bool two_bounce = chain == scene::Chain::RR || chain == scene::Chain::RT ||
+                            chain == scene::Chain::TR || chain == scene::Chain::TT;
+    if (!two_bounce)
+        return {};
+    Setup s;
+    s.rule1.reflect = chain == scene::Chain::RR || chain == scene::Chain::RT;
+    s.rule2.reflect = chain == scene::Chain::RR || chain == scene::Chain::TR;
+    CAUSTICS_CHECK(s.rule1.reflect || first_ior.size() == first_side.size());
+    CAUSTICS_CHECK(s.rule2.reflect || second_ior.size() == second_side.size());
+    s.light = light;
+    s.receiver = receiver;
+    s.receiver_corners =
+        receiver_piece(receiver.origin, receiver.edge_u, receiver.edge_v, 0.0, 0.0, 1.0, 1.0);
+    s.receiver_depth = std::clamp(options.receiver_depth, 0, 6);
+    s.domain_depth = std::clamp(options.domain_depth, 0, 4);
+    s.second_domain_depth = std::clamp(options.second_domain_depth, 0, 3);
+    const int direction_depth = std::clamp(options.direction_depth, 0, 3);
+    s.scale = max_abs(light);
+    for (const Vec3& r : s.receiver_corners)
+        s.scale = std::max(s.scale, max_abs(r));
+    for (auto list : {first_side, second_side})
+        for (const SpecularTriangle& t : list)
+            s.scale =
+                std::max({s.scale, max_abs(t.p0), max_abs(t.p0 + t.e1), max_abs(t.p0 + t.e2)});
+    const int threads = options.threads > 0 ? options.threads : default_thread_count();
+    const std::size_t n1 = first_side.size(), n2 = second_side.size();
+
+    // Vertex 2, per triangle: corners, receiver side range, cones, `facing` flag.
+    std::vector<Second> second(n2);
+    std::vector<Vec3> second_lo(n2), second_hi(n2);
+    std::vector<std::uint8_t> second_ok(n2, 0);
+    parallel_for(n2, threads, [&](std::size_t j, int) {
+        Second& t2 = second[j];
+        t2.corners = corners_of(second_side[j]);
+        second_lo[j] = t2.corners.lo;
+        second_hi[j] = t2.corners.hi;
+        t2.receiver_side = facing_range(t2.corners, s.receiver_corners);
+        t2.normal = cone_of(t2.corners.n, 1.0);
+        const bool receiver_ok = !s.rule2.reflect || t2.receiver_side.hi > 0.0;
+        second_ok[j] = !degenerate(second_side[j]) && receiver_ok;
+        if (second_ok[j])
+            receiver_cones(s, t2.corners, 0.0, 0.0, 1.0, s.receiver_depth, t2.receiver);
+    });
+    std::vector<std::uint32_t> usable;
+    for (std::size_t j = 0; j < n2; ++j)
+        if (second_ok[j])
+            usable.push_back(static_cast<std::uint32_t>(j));
+    const Bvh bvh = build_bvh(usable, second_lo, second_hi);
+
+    // Self pairs: second-side triangles sorted by key.
+    std::vector<std::pair<TriangleKey, std::uint32_t>> keys(n2);
+    for (std::size_t j = 0; j < n2; ++j)
+        keys[j] = {key_of(second_side[j]), static_cast<std::uint32_t>(j)};
+    std::sort(keys.begin(), keys.end());
+
+    constexpr std::size_t k_block = 16;
+    const std::size_t blocks = (n1 + k_block - 1) / k_block;
+    std::vector<std::vector<TrianglePair>> block_pairs(blocks);
+    std::vector<PairStageCounts> block_counts(blocks);
+    std::atomic<std::size_t> done{0};
+    parallel_for(blocks, threads, [&](std::size_t b, int) {
+        // Local results, stored once at the end (no false sharing between workers).
+        PairStageCounts c;
+        std::vector<TrianglePair> found;
+        std::vector<std::pair<std::uint32_t, std::uint64_t>> stack;
+        std::vector<Corners> pieces;
+        std::vector<DirectionBox> dirs;
+        const std::size_t end = std::min(n1, (b + 1) * k_block);
+        for (std::size_t i = b * k_block; i < end; ++i) {
+            const SpecularTriangle& tri = first_side[i];
+            const TriangleKey key = key_of(tri);
+            const auto self = std::equal_range(
+                keys.begin(), keys.end(), std::pair<TriangleKey, std::uint32_t>{key, 0},
+                [](const auto& x, const auto& y) { return x.first < y.first; });
+            std::uint64_t self_ok = 0;
+            for (auto it = self.first; it != self.second; ++it)
+                self_ok += second_ok[it->second];
+            c.all += n2;
+            c.distinct += n2 - static_cast<std::uint64_t>(self.second - self.first);
+            const Corners c1 = corners_of(tri);
+            VertexRule rule1 = s.rule1;
+            if (!rule1.reflect)
+                rule1.ior = first_ior[i];
+            const std::array<Vec3, 1> light_point{s.light};
+            const Range light_side = facing_range(c1, light_point);
+            // Direction pieces: 4^depth sub-triangles of t1 with their d1 boxes.
+            pieces.assign(1, c1);
+            for (int d = 0; d < direction_depth; ++d) {
+                std::vector<Corners> next;
+                for (const Corners& p : pieces)
+                    for (const Corners& q : split(p))
+                        next.push_back(q);
+                pieces.swap(next);
+            }
+            dirs.clear();
+            std::uint64_t mask = 0;
+            for (std::size_t k = 0; k < pieces.size(); ++k) {
+                dirs.push_back(outgoing_box(pieces[k], s.light, rule1));
+                if (!dirs.back().empty)
+                    mask |= std::uint64_t{1} << k;
+            }
+            const bool ok =
+                !degenerate(tri) && mask != 0 && (!rule1.reflect || light_side.hi > 0.0);
+            if (!ok)
+                continue;
+            c.facing += usable.size() - self_ok;
+            if (bvh.nodes.empty())
+                continue;
+            Setup si = s;
+            si.rule1 = rule1;
+            stack.assign(1, {0u, mask});
+            while (!stack.empty()) {
+                const auto [index, alive] = stack.back();
+                stack.pop_back();
+                const BvhNode& node = bvh.nodes[index];
+                std::uint64_t m = 0;
+                for (std::size_t k = 0; k < pieces.size(); ++k)
+                    if ((alive >> k & 1) &&
+                        ray_may_meet(pieces[k].lo, pieces[k].hi, dirs[k], node.lo, node.hi))
+                        m |= std::uint64_t{1} << k;
+                if (m == 0)
+                    continue;
+                if (node.count == 0) {
+                    stack.push_back({node.first, m});
+                    stack.push_back({node.first + 1, m});
+                    continue;
+                }
+                for (std::uint32_t q = node.first; q < node.first + node.count; ++q) {
+                    const std::uint32_t j = bvh.items[q];
+                    if (key_of(second_side[j]) == key)
+                        continue;  // self pair (not counted after `distinct`)
+                    bool hit = false;
+                    for (std::size_t k = 0; k < pieces.size() && !hit; ++k)
+                        hit = (m >> k & 1) && ray_may_meet(pieces[k].lo, pieces[k].hi, dirs[k],
+                                                           second_lo[j], second_hi[j]);
+                    if (!hit)
+                        continue;
+                    ++c.direction;
+                    const Second& t2 = second[j];
+                    const Corners& c2 = t2.corners;
+                    VertexRule rule2 = s.rule2;
+                    if (!rule2.reflect)
+                        rule2.ior = second_ior[j];
+                    si.rule2 = rule2;
+                    if (sides_excluded(rule1, light_side, facing_range(c1, c2.p)) ||
+                        sides_excluded(rule2, facing_range(c2, c1.p), t2.receiver_side))
+                        continue;
+                    ++c.sides;
+                    if (!piece_possible(si, c1, t2))
+                        continue;
+                    ++c.half_vector;
+                    if (!domain_possible(si, c1, t2, si.domain_depth))
+                        continue;
+                    ++c.domain;
+                    found.push_back({static_cast<std::uint32_t>(i), j});
+                }
+            }
+        }
+        std::sort(found.begin(), found.end());
+        block_pairs[b] = std::move(found);
+        block_counts[b] = c;
+        const std::size_t finished = done.fetch_add(end - b * k_block) + (end - b * k_block);
+        if (options.on_progress)
+            options.on_progress(finished, n1);
+    });
+
+    std::size_t size = 0;
+    for (std::size_t b = 0; b < blocks; ++b) {
+        total += block_counts[b];
+        size += block_pairs[b].size();
+    }
+    std::vector<TrianglePair> pairs;
+    pairs.reserve(size);
+    for (auto& block : block_pairs)
+        pairs.insert(pairs.end(), block.begin(), block.end());
+    if (counts)
+        *counts = total;
+    return pairs;
+}
+
+}  // namespace caustics::bounds
