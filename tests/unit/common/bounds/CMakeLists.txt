@@ -3,10 +3,11 @@
 caustics_add_unit_test(unit_bounds_tests
   hard_cases_test.cpp
   mesh_conservativeness_test.cpp
+  pair_candidates_test.cpp
   pair_check.cpp
   pair_conservativeness_test.cpp
-  pair_candidates_test.cpp
   pair_geometry_test.cpp
+  pair_random_test.cpp
   table_compute_test.cpp
   table_key_pin_test.cpp
   two_bounce_plan_test.cpp)
