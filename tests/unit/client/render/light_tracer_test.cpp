@@ -26,32 +26,7 @@ using testing_scenes::CellStats;
 using testing_scenes::gauss_cell_mean;
 using testing_scenes::load_scene_text;
 using testing_scenes::mirror_scene;
-
-// Traces `photons` photons of light 0 in batches of 4096 (SampleRng streams = batch) and
-// accumulates per-cell sums of the estimator terms X_k = Phi_k / A_cell of receiver 0.
-CellStats trace_cells(const LightTracer& lt, const scene::Scene& sc, std::uint64_t photons,
-                      std::uint64_t seed) {
-    const scene::SceneReceiver& rec = sc.receivers[0];
-    const int res = sc.caustics.grid_resolution;
-    CellStats stats(res);
-    const double cell_area = rec.quad.area() / (res * res);
-    LightTraceStats counters;
-    constexpr std::uint64_t k_batch = 4096;
-    for (std::uint64_t b = 0; b * k_batch < photons; ++b) {
-        SampleRng rng(seed, b, 0);
-        for (std::uint64_t k = b * k_batch; k < std::min(photons, (b + 1) * k_batch); ++k) {
-            const auto hit = lt.trace_photon(0, photons, rng, &counters);
-            if (!hit)
-                continue;
-            EXPECT_EQ(hit->receiver, 0u);
-            const geometry::CellIndex c = rec.quad.cell_of_point(hit->point, res);
-            stats.add(c.i, c.j, hit->flux / cell_area);
-        }
-    }
-    EXPECT_EQ(counters.emitted, photons);
-    stats.photons = photons;
-    return stats;
-}
+using testing_scenes::trace_cells;
 
 TEST(LightTracer, FlatMirrorMatchesMirroredLightPerChannel) {
     const scene::Scene sc = load_scene_text(mirror_scene(true, false, "\"auto\""));

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -14,6 +15,7 @@
 #include <vector>
 
 #include "client/render/bsdf.h"
+#include "client/render/light_tracer.h"
 #include "common/geometry/receiver.h"
 #include "common/scene/scene.h"
 #include "tests/support/test_scene.h"
@@ -133,6 +135,32 @@ inline void expect_cells_match(const CellStats& cells, const geometry::Receiver&
             EXPECT_GT(cells.estimate(c)[0], 0.0) << "cell (" << i << ", " << j << ")";
         }
     expect_z_match(est, var, expected, "photon cell means");
+}
+
+// Traces `photons` photons of light 0 in batches of 4096 (SampleRng streams = batch) and
+// accumulates per-cell sums of the estimator terms X_k = Phi_k / A_cell of receiver 0.
+inline CellStats trace_cells(const LightTracer& lt, const scene::Scene& sc,
+                             std::uint64_t photons, std::uint64_t seed) {
+    const scene::SceneReceiver& rec = sc.receivers[0];
+    const int res = sc.caustics.grid_resolution;
+    CellStats stats(res);
+    const double cell_area = rec.quad.area() / (res * res);
+    LightTraceStats counters;
+    constexpr std::uint64_t k_batch = 4096;
+    for (std::uint64_t b = 0; b * k_batch < photons; ++b) {
+        SampleRng rng(seed, b, 0);
+        for (std::uint64_t k = b * k_batch; k < std::min(photons, (b + 1) * k_batch); ++k) {
+            const auto hit = lt.trace_photon(0, photons, rng, &counters);
+            if (!hit)
+                continue;
+            EXPECT_EQ(hit->receiver, 0u);
+            const geometry::CellIndex c = rec.quad.cell_of_point(hit->point, res);
+            stats.add(c.i, c.j, hit->flux / cell_area);
+        }
+    }
+    EXPECT_EQ(counters.emitted, photons);
+    stats.photons = photons;
+    return stats;
 }
 
 }  // namespace caustics::render::testing_scenes
