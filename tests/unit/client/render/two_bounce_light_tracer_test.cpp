@@ -21,6 +21,7 @@
 #include <glm/geometric.hpp>
 
 #include "client/render/light_tracer.h"
+#include "common/scene/effects.h"
 #include "tests/unit/client/render/render_test_scenes.h"
 
 namespace caustics::render {
@@ -334,6 +335,48 @@ TEST(LightTracerTwoBounce, TotalInternalReflectionAtTheSecondVertexCarriesNothin
     ASSERT_TRUE(dense.effects.contains(scene::Chain::TT)) << scene::describe(dense.effects);
     EXPECT_EQ(landed(dense, scene::Chain::TT, 200'000, 5), 0u);
     EXPECT_GT(landed(light, scene::Chain::TT, 200'000, 5), 10'000u);
+}
+
+// The two-bounce example scenes (examples/slab, examples/mirrors): the effect analysis
+// lists their chain, the light tracer lands photons through it, and the slab's two
+// sheets have shading normals pointing out of the glass (each sheet's mean normal points
+// away from the other sheet), so light enters one and leaves the other.
+TEST(LightTracerTwoBounce, ExampleScenesCoverTheirTwoBounceChains) {
+    const std::filesystem::path examples =
+        std::filesystem::path(CAUSTICS_TEST_MESHES) / ".." / ".." / ".." / "examples";
+    struct Case {
+        const char* scene;
+        std::vector<scene::Chain> chains;
+        scene::Chain two_bounce;
+    };
+    for (const Case& c : {Case{"slab/scene.json", {scene::Chain::T, scene::Chain::TT},
+                               scene::Chain::TT},
+                          Case{"mirrors/scene.json", {scene::Chain::R, scene::Chain::RR},
+                               scene::Chain::RR}}) {
+        auto sc = scene::load_scene(examples / c.scene);
+        ASSERT_TRUE(sc) << sc.error().message;
+        EXPECT_EQ(sc->effects.chains, c.chains) << scene::describe(sc->effects);
+        EXPECT_GT(landed(*sc, c.two_bounce, 200'000, 7), 1000u) << c.scene;
+    }
+    auto slab = scene::load_scene(examples / "slab/scene.json");
+    ASSERT_TRUE(slab) << slab.error().message;
+    const std::vector<geometry::Mesh> sheets = scene::connected_components(slab->mesh_of(0));
+    ASSERT_EQ(sheets.size(), 2u);
+    const auto centroid = [](const geometry::Mesh& m) {
+        Vec3 sum(0.0);
+        for (std::size_t t = 0; t < m.triangle_count(); ++t)
+            sum += m.triangle(t).p0;
+        return sum / static_cast<double>(m.triangle_count());
+    };
+    for (int k = 0; k < 2; ++k) {
+        const geometry::Mesh& sheet = sheets[static_cast<std::size_t>(k)];
+        const Vec3 away = centroid(sheet) - centroid(sheets[static_cast<std::size_t>(1 - k)]);
+        std::size_t outward = 0;
+        for (std::size_t t = 0; t < sheet.triangle_count(); ++t)
+            outward += glm::dot(sheet.normal(t, 0) + sheet.normal(t, 1) + sheet.normal(t, 2),
+                                away) > 0.0;
+        EXPECT_EQ(outward, sheet.triangle_count()) << "sheet " << k;
+    }
 }
 
 }  // namespace
