@@ -8,7 +8,8 @@
 # 16 x 16 grid) in every mode and reads the EXR files back with caustics-imgdiff:
 # provenance attributes, determinism across runs and thread counts, tiles that add up to
 # the whole image, irradiance maps (one and two receivers), the PNG preview, the time
-# budget. Then feeds broken inputs and checks: the exit status (1 bad input, 2 usage), a
+# budget, and the glass slab (slab.obj: TT light-traced, skipped with a warning by bounded
+# mode). Then feeds broken inputs and checks: the exit status (1 bad input, 2 usage), a
 # message naming the file / flag, and no output (or temporary) file left behind; an
 # existing output is not clobbered by a failed run. Every check runs; exit 1 if any failed.
 set -euo pipefail
@@ -202,6 +203,34 @@ expect_ok map2
 [[ -f maps.0.exr && -f maps.1.exr && ! -e maps.exr ]] && pass ||
     fail "two receivers: expected maps.0.exr and maps.1.exr only"
 expect_attr maps.1.exr receiver 1
+
+# ---- 5b. two-bounce chains: light-traced, skipped with a reason by the table modes -------
+cat >slab.json <<SLAB
+{
+  "format": "caustics-scene/1",
+  "camera": {"eye": [0.6, 3.2, 4.6], "target": [0, 0, 1.3], "width": 32, "height": 18},
+  "lights": [{"type": "point", "position": [1, 2, -2], "intensity": [30, 30, 30]}],
+  "materials": {"glass": {"type": "dielectric", "ior": 1.5},
+                "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+  "objects": [
+    {"mesh": "$MESHES/slab.obj", "material": "glass"},
+    {"quad": {"origin": [-3, 0, 3], "edge_u": [6, 0, 0], "edge_v": [0, 0, -6]},
+     "material": "floor", "receiver": true}
+  ],
+  "caustics": {"effects": "auto", "grid_resolution": 8, "alpha": 4, "sigma": 1e-3,
+               "min_box": 1e-2}
+}
+SLAB
+run slab_lt slab.json --out slab_lt.exr --mode lighttrace --spp 1 --photons 20000 --threads 2
+expect_ok slab_lt
+grep -q '^lighttrace: photons follow chains T, TT$' slab_lt.out && pass ||
+    fail "lighttrace on the slab: no 'photons follow chains T, TT' line"
+awk -v m="$(diff_field slab_lt.exr slab_lt.exr 4 --layer caustic)" 'BEGIN { exit !(m > 0) }' &&
+    pass || fail "lighttrace on the slab: caustic AOV is black"
+run slab_b slab.json --out slab_b.exr -q --mode bounded --spp 1 --threads 2
+expect_ok slab_b
+grep -q 'warning: TT: two-bounce tables are not computed yet: no table, so only --mode lighttrace' \
+    slab_b.err && pass || fail "bounded on the slab: no TT warning: $(cat slab_b.err)"
 
 # ---- 6. preview, time budget, help ------------------------------------------------------
 run preview scene.json --out p.exr --preview p.png -q
