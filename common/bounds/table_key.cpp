@@ -43,11 +43,14 @@ std::string describe_table_key(const TablePlan& plan) {
     field(out, "receiver_origin", plan.receiver.quad.origin);
     field(out, "receiver_edge_u", plan.receiver.quad.edge_u);
     field(out, "receiver_edge_v", plan.receiver.quad.edge_v);
+    // Two-bounce bounds may prune by the receiver's facing side (two_vertex_map.h).
+    if (table::is_two_bounce(plan.chain))
+        field(out, "receiver_two_sided", plan.receiver.two_sided ? "1" : "0");
     field(out, "grid_resolution", std::to_string(plan.grid_resolution));
     for_each_bound_param(plan.params, [&](const BoundParamInfo& info, const auto& value) {
         field(out, info.name, static_cast<double>(value));
     });
-    const bool two_bounce = table::is_two_bounce(plan.chain);
+    const bool two_bounce = table::is_two_bounce(plan.chain);  // (as above)
     for (const PlanObject& o : plan.objects) {
         field(out, "object", std::to_string(o.object_id));
         field(out, "mesh", o.mesh_hash.to_hex());

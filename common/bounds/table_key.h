@@ -16,8 +16,8 @@ namespace caustics::bounds {
 inline constexpr int k_bounder_version = 1;
 
 // Returns the text that is hashed into the key, one "name=value" field per line:
-// table format and bounder versions, chain, light position, receiver quad, grid
-// resolution, every bounding parameter (for_each_bound_param order), and per specular
+// table format and bounder versions, chain, light position, receiver quad (and, for
+// two-bounce chains, whether it is two-sided), grid resolution, every bounding parameter (for_each_bound_param order), and per specular
 // object of the chain its id, content hash, for two-bounce chains its kind
 // ("material=conductor" / "material=dielectric"), and for dielectrics its IOR (the text
 // of R and T tables is unchanged by the two-bounce fields). Doubles (integers too) are
