@@ -40,12 +40,12 @@ Result<void> check_material(const PlanMaterial& m, scene::Chain chain,
     if (m.type != scene::MaterialType::conductor && m.type != scene::MaterialType::dielectric)
         return bad(field, "not a specular material (conductor or dielectric)");
     if (!chain_uses(chain, m.type))
-        return bad(field, std::string(scene::chain_name(chain)[0] == 'R' ? "an " : "a ") +
-                              std::string(scene::chain_name(chain)) + " table needs " +
-                              (chain_uses(chain, scene::MaterialType::conductor)
-                                   ? "conductor"
-                                   : "dielectric") +
-                              " objects");
+        return bad(field,
+                   std::string(scene::chain_name(chain)[0] == 'R' ? "an " : "a ") +
+                       std::string(scene::chain_name(chain)) + " table needs " +
+                       (chain_uses(chain, scene::MaterialType::conductor) ? "conductor"
+                                                                          : "dielectric") +
+                       " objects");
     if (m.type == scene::MaterialType::conductor) {
         CAUSTICS_TRY(check_vec(m.eta, field + ".eta"));
         CAUSTICS_TRY(check_vec(m.k, field + ".k"));
@@ -160,12 +160,13 @@ ScenePlan plan_tables(const scene::Scene& scene) {
     };
     for (scene::Chain chain : table_chains(scene, &out.skipped)) {
         const std::vector<int> objects = specular_objects_for(scene, chain);
-        std::vector<TablePlan>& into = table::is_two_bounce(chain) ? out.two_bounce : out.tables;
+        std::vector<TablePlan>& into =
+            table::is_two_bounce(chain) ? out.two_bounce : out.tables;
         for (std::size_t l = 0; l < scene.lights.size(); ++l)
             for (std::size_t r = 0; r < scene.receivers.size(); ++r)
-                into.push_back(make_plan(
-                    scene, TableSpec{chain, static_cast<int>(l), static_cast<int>(r)}, params,
-                    objects, hash_of));
+                into.push_back(
+                    make_plan(scene, TableSpec{chain, static_cast<int>(l), static_cast<int>(r)},
+                              params, objects, hash_of));
     }
     return out;
 }
@@ -217,15 +218,16 @@ Result<void> validate_plan(const TablePlan& p) {
     }
     for (const scene::MaterialType kind :
          {scene::MaterialType::conductor, scene::MaterialType::dielectric}) {
-        const bool present = std::any_of(p.objects.begin(), p.objects.end(),
-                                         [&](const PlanObject& o) { return o.material.type == kind; });
+        const bool present =
+            std::any_of(p.objects.begin(), p.objects.end(),
+                        [&](const PlanObject& o) { return o.material.type == kind; });
         if (chain_uses(p.chain, kind) && !present)
-            return bad("objects", std::string(scene::chain_name(p.chain)) + " needs a " +
-                                      (kind == scene::MaterialType::conductor ? "conductor"
-                                                                              : "dielectric") +
-                                      " object for its " +
-                                      (kind == scene::MaterialType::conductor ? "R" : "T") +
-                                      " vertex");
+            return bad(
+                "objects",
+                std::string(scene::chain_name(p.chain)) + " needs a " +
+                    (kind == scene::MaterialType::conductor ? "conductor" : "dielectric") +
+                    " object for its " + (kind == scene::MaterialType::conductor ? "R" : "T") +
+                    " vertex");
     }
     if (p.grid_resolution < 1 || p.grid_resolution > k_max_bounds_res)
         return bad("grid_resolution", std::to_string(p.grid_resolution) + " is outside [1, " +

@@ -72,13 +72,13 @@ struct TablePlan {
 // The tables a scene calls for.
 struct ScenePlan {
     // One-bounce tables (R, T): what compute_tables computes and a worker requests.
-    std::vector<TablePlan> tables;       // chain (scene.effects order), light, receiver
+    std::vector<TablePlan> tables;  // chain (scene.effects order), light, receiver
     // Two-bounce tables (RR, RT, TR, TT), same order: planned (objects, key) but not
     // computed yet (issue 12: no pair bounder), so they are neither computed nor sent to
     // a server; each chain has a line in `skipped`. The light tracer covers them
     // (render::covered_chains(scene)).
     std::vector<TablePlan> two_bounce;
-    std::vector<std::string> skipped;    // chains called for that get no table, with reason
+    std::vector<std::string> skipped;  // chains called for that get no table, with reason
 };
 
 // Returns true when the object kind `type` may hold a vertex of `chain`: conductors the R

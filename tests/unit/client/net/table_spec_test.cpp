@@ -217,8 +217,9 @@ TEST(ProtoConvert, TwoBouncePlansAreNotSentButRoundTripTheWire) {
         auto decoded = codec::plan_from_proto(received);
         ASSERT_TRUE(decoded.has_value()) << decoded.error().message;
         EXPECT_EQ(decoded->chain, t.chain);
-        EXPECT_EQ(decoded->objects.size(), t.chain == scene::Chain::RT ? 3u
-                                           : t.chain == scene::Chain::RR ? 2u : 1u);
+        EXPECT_EQ(decoded->objects.size(), t.chain == scene::Chain::RT   ? 3u
+                                           : t.chain == scene::Chain::RR ? 2u
+                                                                         : 1u);
         ASSERT_TRUE(bounds::validate_plan(*decoded).has_value());
         EXPECT_EQ(bounds::table_key(*decoded), t.key);
         const auto refused = bounds::check_computable(*decoded);

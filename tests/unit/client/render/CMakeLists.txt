@@ -14,7 +14,8 @@ target_link_libraries(unit_integrator_tests PRIVATE caustics_render caustics_tes
 # Render driver tests: the light tracer against closed forms (flat mirror, flat water,
 # camera splat weight) and the renderer's modes against each other.
 caustics_add_unit_test(unit_render_driver_tests light_tracer_test.cpp renderer_test.cpp
-  area_light_test.cpp area_caustics_test.cpp two_bounce_light_tracer_test.cpp)
+  area_light_test.cpp area_caustics_test.cpp two_bounce_light_tracer_test.cpp
+  two_bounce_glass_test.cpp)
 target_link_libraries(unit_render_driver_tests PRIVATE caustics_render caustics_test_support)
 
 # --mode auto (issue 11): MIS weights of one path sum to 1, auto against enumerate and the

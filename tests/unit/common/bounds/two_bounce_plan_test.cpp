@@ -157,7 +157,8 @@ TEST(TwoBouncePlan, ValidatePlanChecksEachVertexKind) {
     r.chain = scene::Chain::T;
     bad = validate_plan(r);
     ASSERT_FALSE(bad.has_value());
-    EXPECT_NE(bad.error().message.find("a T table needs dielectric objects"), std::string::npos);
+    EXPECT_NE(bad.error().message.find("a T table needs dielectric objects"),
+              std::string::npos);
 }
 
 TEST(TwoBouncePlan, ComputeTablesSkipsTwoBounceChainsWithTheReason) {
