@@ -13,7 +13,10 @@ namespace caustics::cli {
 std::string describe_keys(const scene::Scene& scene);
 
 // Returns per-table statistics: triangles, nodes, leaves, depth, certified sub-domains,
-// unbounded leaves, entries, bytes and timings (ms per triangle, us per node).
+// unbounded leaves, entries, bytes and timings (ms per triangle, us per node); for
+// two-bounce tables the candidate pairs left after each pruning stage
+// (bounds::PairStageCounts), the pairs' quadtree counts (bounds::PairStats) and ms per
+// pair.
 std::string describe_reports(const bounds::ComputeResult& result);
 
 }  // namespace caustics::cli

@@ -19,14 +19,6 @@
 #include "common/solve/two_vertex_solve.h"
 
 namespace caustics::render {
-namespace {
-
-// Unit interpolated shading normal of `tri` at barycentrics (u, v) (not flipped).
-Vec3 shading_normal_at(const bounds::SpecularTriangle& tri, double u, double v) {
-    return glm::normalize(tri.n0 + u * tri.dn1 + v * tri.dn2);
-}
-
-}  // namespace
 
 Spectrum CausticEstimator::pair_contribution(std::size_t table_index, std::uint32_t tuple,
                                              std::uint32_t tuple2, const Vec3& x,
@@ -51,15 +43,18 @@ Spectrum CausticEstimator::pair_contribution(std::size_t table_index, std::uint3
                                    mat1.ior};
     const solve::ChainVertex second{bounds::specular_triangle_of(mesh2, b.triangle), p.event2,
                                     mat2.ior};
-    const auto solved = solve::solve_two_vertex_paths(first, second, p.light, quad, uv.x, uv.y,
-                                                      m_options.two_vertex_solve);
+    solve::TwoVertexSolveOptions options = m_options.two_vertex_solve;
+    // Paths to the back side only where the receiver takes them (two-sided receivers).
+    options.receiver_two_sided = side != ReceiverSide::front;
+    const solve::TwoVertexSolveResult solved =
+        solve::solve_two_vertex_paths(first, second, p.light, quad, uv.x, uv.y, options);
     if (stats) {
         ++stats->tuples_solved;
         stats->paths_found += solved.paths.size();
         stats->work_exceeded += solved.stats.work_exceeded ? 1 : 0;
     }
     Spectrum sum(0.0);
-    for (const auto& path : solved.paths) {
+    for (const solve::TwoVertexPath& path : solved.paths) {
         if (!arrives_on(side, path.x2, x, n_r))
             continue;  // one-sided receiver: light from behind is not received
         if (m_embree->occluded(p.light, path.x1, k_shadow_epsilon) ||
@@ -74,12 +69,8 @@ Spectrum CausticEstimator::pair_contribution(std::size_t table_index, std::uint3
                 ++stats->nonfinite;
             continue;
         }
-        const VertexTerms t1 =
-            vertex_terms(glm::normalize(path.x1 - p.light),
-                         shading_normal_at(first.tri, path.u1, path.v1), p.event, mat1);
-        const VertexTerms t2 =
-            vertex_terms(glm::normalize(path.x2 - path.x1),
-                         shading_normal_at(second.tri, path.u2, path.v2), p.event2, mat2);
+        const VertexTerms t1 = vertex_terms(path.d0, path.n1, p.event, mat1);
+        const VertexTerms t2 = vertex_terms(path.d1, path.n2, p.event2, mat2);
         double weight = 1.0;
         if (mis)  // w_B = h(p_cam P_T, N q1 q2 E_j / Omega) (mis_weights.h)
             weight = bounded_path_weight(mis->heuristic, mis->camera_density, probability,

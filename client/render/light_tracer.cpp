@@ -81,14 +81,12 @@ std::vector<CoveredChain> covered_chains(std::span<const table::Table> tables) {
 
 std::vector<CoveredChain> covered_chains(const scene::Scene& scene) {
     std::vector<CoveredChain> out;
-    const bounds::ScenePlan plan = bounds::plan_tables(scene);
-    for (const auto* plans : {&plan.tables, &plan.two_bounce})
-        for (const bounds::TablePlan& p : *plans) {
-            CoveredChain c{p.chain, p.light_index, p.receiver.index, {}};
-            for (const bounds::PlanObject& o : p.objects)
-                c.objects.push_back(o.object_id);
-            out.push_back(std::move(c));
-        }
+    for (const bounds::TablePlan& p : bounds::plan_tables(scene).tables) {
+        CoveredChain c{p.chain, p.light_index, p.receiver.index, {}};
+        for (const bounds::PlanObject& o : p.objects)
+            c.objects.push_back(o.object_id);
+        out.push_back(std::move(c));
+    }
     // Area lights: every planned chain, two-bounce ones included (no tables either way).
     for (const scene::Chain chain : bounds::table_chains(scene, nullptr)) {
         std::vector<std::uint32_t> objects;

@@ -76,17 +76,16 @@ table::Table compute_pair_table(const TablePlan& plan,
             triangles += mesh->is_degenerate(t) ? 0 : 1;
     r.triangles = triangles;
     const auto candidates_start = std::chrono::steady_clock::now();
-    std::vector<TrianglePair> pairs =
+    const int threads = options.threads > 0 ? options.threads : default_thread_count();
+    PairOptions pair_options;
+    pair_options.threads = threads;
+    // Sound pruning (self pairs skipped), counts per stage.
+    const std::vector<TrianglePair> pairs =
         candidate_pairs(plan.chain, first.triangles, first.ior, second.triangles, second.ior,
-                        light, receiver, &r.pair_stages);
-    // A triangle never pairs with itself (no ray leaves a plane to hit it again; §7 #8).
-    std::erase_if(pairs, [&](const TrianglePair& p) {
-        return first.tuple[p.first] == second.tuple[p.second];
-    });
+                        light, receiver, pair_options, &r.pair_stages);
     r.candidate_seconds = seconds_since(candidates_start);
     r.pairs = pairs.size();
 
-    const int threads = options.threads > 0 ? options.threads : default_thread_count();
     const std::size_t scratch = 16 * static_cast<std::size_t>(res) * static_cast<std::size_t>(res);
     const auto memory_workers =
         static_cast<int>(std::clamp<std::size_t>(k_max_scratch_bytes / scratch, 1, 1 << 20));
@@ -120,9 +119,12 @@ table::Table compute_pair_table(const TablePlan& plan,
         job.chain = plan.chain;
         job.ior1 = first.ior[pair.first];
         job.ior2 = second.ior[pair.second];
+        // A one-sided receiver takes light on its front only (the key holds the side).
+        job.receiver_one_sided = !plan.receiver.two_sided;
         Worker& ws = worker_state[static_cast<std::size_t>(w)];
         const std::vector<CellBound> cells =
-            bound_pair(job, light, receiver, res, plan.params, &ws.stats);
+            options.max_only ? bound_pair_max_only(job, light, receiver, res, plan.params, &ws.stats)
+                             : bound_pair(job, light, receiver, res, plan.params, &ws.stats);
         const std::uint32_t t1 = first.tuple[pair.first], t2 = second.tuple[pair.second];
         for (const CellBound& c : cells)
             ws.shard.add(static_cast<std::uint32_t>(c.i), static_cast<std::uint32_t>(c.j), t1,

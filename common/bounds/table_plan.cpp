@@ -126,16 +126,12 @@ bool has_every_vertex_kind(const scene::Scene& scene, scene::Chain chain,
 }  // namespace
 
 std::vector<scene::Chain> table_chains(const scene::Scene& scene,
-                                       std::vector<std::string>* skipped) {
+                                       std::vector<std::string>* /*skipped*/) {
     std::vector<scene::Chain> out;
     for (scene::Chain chain : scene.effects.chains) {
         if (!has_every_vertex_kind(scene, chain, specular_objects_for(scene, chain)))
             continue;
         out.push_back(chain);
-        if (table::is_two_bounce(chain) && skipped)
-            skipped->push_back(std::string(scene::chain_name(chain)) +
-                               ": two-bounce tables are not computed yet: no table, so "
-                               "only --mode lighttrace renders this chain's caustics");
     }
     return out;
 }
@@ -160,13 +156,11 @@ ScenePlan plan_tables(const scene::Scene& scene) {
     };
     for (scene::Chain chain : table_chains(scene, &out.skipped)) {
         const std::vector<int> objects = specular_objects_for(scene, chain);
-        std::vector<TablePlan>& into =
-            table::is_two_bounce(chain) ? out.two_bounce : out.tables;
         for (std::size_t l = 0; l < scene.lights.size(); ++l)
             for (std::size_t r = 0; r < scene.receivers.size(); ++r)
-                into.push_back(
-                    make_plan(scene, TableSpec{chain, static_cast<int>(l), static_cast<int>(r)},
-                              params, objects, hash_of));
+                out.tables.push_back(make_plan(
+                    scene, TableSpec{chain, static_cast<int>(l), static_cast<int>(r)}, params,
+                    objects, hash_of));
     }
     return out;
 }
@@ -182,14 +176,6 @@ std::vector<scene::MeshHash> mesh_hashes_of(const TablePlan& plan) {
     for (const PlanObject& o : plan.objects)
         out.push_back(o.mesh_hash);
     return out;
-}
-
-Result<void> check_computable(const TablePlan& plan) {
-    if (table::is_two_bounce(plan.chain))
-        return bad("chain", std::string(scene::chain_name(plan.chain)) +
-                                ": two-bounce tables are not computed yet (this version "
-                                "computes R and T tables only)");
-    return {};
 }
 
 Result<void> validate_plan(const TablePlan& p) {

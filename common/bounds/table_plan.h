@@ -71,14 +71,10 @@ struct TablePlan {
 
 // The tables a scene calls for.
 struct ScenePlan {
-    // One-bounce tables (R, T): what compute_tables computes and a worker requests.
-    std::vector<TablePlan> tables;  // chain (scene.effects order), light, receiver
-    // Two-bounce tables (RR, RT, TR, TT), same order: planned (objects, key) but not
-    // computed yet (issue 12: no pair bounder), so they are neither computed nor sent to
-    // a server; each chain has a line in `skipped`. The light tracer covers them
-    // (render::covered_chains(scene)).
-    std::vector<TablePlan> two_bounce;
-    std::vector<std::string> skipped;  // chains called for that get no table, with reason
+    // Every table: one-bounce (R, T) and two-bounce (RR, RT, TR, TT, pair tables,
+    // pair_table_compute.h) alike, in chain (scene.effects order), light, receiver order.
+    std::vector<TablePlan> tables;
+    std::vector<std::string> skipped;    // chains called for that get no table, with reason
 };
 
 // Returns true when the object kind `type` may hold a vertex of `chain`: conductors the R
@@ -90,11 +86,11 @@ bool chain_uses(scene::Chain chain, scene::MaterialType type);
 // RT and TR both (the union over the two vertices: one tuple space covers them).
 std::vector<int> specular_objects_for(const scene::Scene& scene, scene::Chain chain);
 
-// Returns the chains of scene.effects that get tables (planned), in scene.effects order:
-// every chain with an object for each of its vertex kinds (RT and TR need a conductor
-// and a dielectric). Each two-bounce chain among them is also appended to `skipped` (when
-// given): its tables are not computed yet. plan_tables makes one table per (chain,
-// light, receiver) of these.
+// Returns the chains of scene.effects that get tables, in scene.effects order: every
+// chain with an object for each of its vertex kinds (RT and TR need a conductor and a
+// dielectric); the others are left out (an explicit effects list may name them). Every
+// chain is computable, so `skipped` gets no line today (it is kept for the callers'
+// reports). plan_tables makes one table per (chain, light, receiver) of these.
 std::vector<scene::Chain> table_chains(const scene::Scene& scene,
                                        std::vector<std::string>* skipped);
 
@@ -104,15 +100,9 @@ TablePlan plan_table(const scene::Scene& scene, const TableSpec& spec,
                      const BoundParams& params);
 
 // Returns the plans of every table the scene calls for: each chain of table_chains, for
-// every light and receiver, with bound_params_of(scene); one-bounce plans in `tables`,
-// two-bounce plans in `two_bounce` (listed in `skipped`: not computed yet). Hashes each
-// specular mesh once. Never fails.
+// every light and receiver, with bound_params_of(scene). Hashes each specular mesh once.
+// Never fails.
 ScenePlan plan_tables(const scene::Scene& scene);
-
-// Returns success when the bounder can compute `plan` today, else invalid_argument
-// "precompute spec: chain: RR: two-bounce tables are not computed yet ..." (R and T only
-// until the pair bounder lands). The server checks it before it queues a job.
-Result<void> check_computable(const TablePlan& plan);
 
 // Returns the chain and indices of the plan.
 TableSpec spec_of(const TablePlan& plan);

@@ -8,7 +8,6 @@ namespace caustics::jobs {
 Result<std::vector<geometry::Mesh>> load_plan_meshes(store::Store& store,
                                                      const bounds::TablePlan& plan) {
     CAUSTICS_TRY(bounds::validate_plan(plan));
-    CAUSTICS_TRY(bounds::check_computable(plan));  // never a job the bounder cannot run
     std::vector<geometry::Mesh> meshes;
     meshes.reserve(plan.objects.size());
     for (const bounds::PlanObject& o : plan.objects) {

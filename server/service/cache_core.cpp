@@ -54,7 +54,6 @@ Result<std::vector<scene::MeshHash>> CacheCore::missing_meshes(
 Result<RequestOutcome> CacheCore::request_table(bounds::TablePlan plan,
                                                 std::optional<TableKey> expected_key) {
     CAUSTICS_TRY(bounds::validate_plan(plan));
-    CAUSTICS_TRY(bounds::check_computable(plan));  // two-bounce: not computed yet
     const std::vector<scene::MeshHash> hashes = bounds::mesh_hashes_of(plan);
     CAUSTICS_TRY_ASSIGN(const std::vector<scene::MeshHash> missing,
                         m_store.missing_meshes(hashes));

@@ -7,7 +7,8 @@
 # 1. For every vendored test mesh (tests/data/meshes), writes a small scene (coarse bounding parameters) with a
 #    point light and a receiver quad that a caustic lands on, runs caustics-bounds and
 #    checks the CSV (header, row shape, chain, ids, cell indices, bounds).
-# 2. Checks --analyze, --stats and --debug-key output.
+# 2. Checks --analyze, --stats and --debug-key output, and a two-bounce (TT) table's pair
+#    rows and --stats pruning stages.
 # 3. Feeds broken inputs and checks: non-zero exit, a message naming the offending
 #    file/field/line on stderr, and no CSV (or .tmp) left behind; an existing CSV is
 #    not clobbered by a failed run.
@@ -227,6 +228,78 @@ fi
 if cmp -s <(sort "$WORK/stats.csv") <(sort "$WORK/stats2.csv"); then pass; else
     fail "plane_low: --threads 1 and --threads 2 tables differ"
 fi
+
+# ---- 2b. a two-bounce table (TT through a glass cube): pair rows and --stats stages ------
+# The cube [-0.5, 0.5]^3 + (0, 1, 0), flat outward normals: 12 triangles, light above.
+cat >"$WORK/cube.obj" <<'CUBE'
+v -0.5 0.5 -0.5
+v 0.5 0.5 -0.5
+v 0.5 0.5 0.5
+v -0.5 0.5 0.5
+v -0.5 1.5 -0.5
+v 0.5 1.5 -0.5
+v 0.5 1.5 0.5
+v -0.5 1.5 0.5
+vn 0 -1 0
+vn 0 1 0
+vn 1 0 0
+vn -1 0 0
+vn 0 0 1
+vn 0 0 -1
+f 1//1 2//1 3//1
+f 1//1 3//1 4//1
+f 5//2 8//2 7//2
+f 5//2 7//2 6//2
+f 2//3 6//3 7//3
+f 2//3 7//3 3//3
+f 1//4 4//4 8//4
+f 1//4 8//4 5//4
+f 4//5 3//5 7//5
+f 4//5 7//5 8//5
+f 1//6 5//6 6//6
+f 1//6 6//6 2//6
+CUBE
+cat >"$WORK/cube.json" <<CUBEJSON
+{
+  "format": "caustics-scene/1",
+  "lights": [{"type": "point", "position": [0.2, 3, 0.1], "intensity": [50, 50, 50]}],
+  "materials": {"glass": {"type": "dielectric", "ior": 1.5},
+                "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+  "objects": [
+    {"mesh": "cube.obj", "material": "glass"},
+    {"quad": $(floor_quad 0), "material": "floor", "receiver": true}
+  ],
+  "caustics": {"effects": ["TT"], "grid_resolution": 16, "alpha": 4, "sigma": 1e-3,
+               "min_box": 1e-2}
+}
+CUBEJSON
+rc=0
+"$BOUNDS" "$WORK/cube.json" --csv "$WORK/cube.csv" --threads "$THREADS" --stats -q \
+    >"$WORK/cube.out" 2>"$WORK/cube.err" || rc=$?
+if ((rc == 0)); then pass; else fail "TT cube: exit status $rc: $(head -c 300 "$WORK/cube.err")"; fi
+for pattern in '^table TT light 0 receiver 0 (key [0-9a-f]\{32\})' \
+    '^  triangles 12; pairs by pruning stage: all 144, distinct 132, facing [0-9]*, direction [0-9]*, sides [0-9]*, half_vector [0-9]*, domain [0-9]* (candidates' \
+    '^  pairs bounded [0-9]*, skipped [0-9]*; nodes [0-9]*' \
+    '^  certified sub-domains [0-9]*, uncertified leaves [0-9]*' \
+    '^  entries [1-9][0-9]*, max per cell' '^  wall [0-9.]* s; bounding CPU [0-9.]* s = [0-9.]* ms per pair'; do
+    if grep -q "$pattern" "$WORK/cube.out"; then pass; else
+        fail "TT cube --stats: no line matching '$pattern': $(cat "$WORK/cube.out")"
+    fi
+done
+# Every row is a pair on the cube (object 0 twice), two different triangles < 12, and the
+# stage counts never grow.
+bad=$(awk -F, 'NR == 1 { next }
+    { if (NF != 10 || $1 != "TT" || $6 != "0" || $8 != "0" || $7 == $9 || $7 < 0 || $7 >= 12 ||
+          $9 < 0 || $9 >= 12 || $10 + 0 <= 0) { print "line " NR ": " $0; exit } }' "$WORK/cube.csv")
+if [[ -z $bad && $(head -n 1 "$WORK/cube.csv") == "$HEADER" ]]; then pass; else
+    fail "TT cube CSV: $bad"; fi
+stages=$(sed -n 's/.*all \([0-9]*\), distinct \([0-9]*\), facing \([0-9]*\), direction \([0-9]*\), sides \([0-9]*\), half_vector \([0-9]*\), domain \([0-9]*\).*/\1 \2 \3 \4 \5 \6 \7/p' "$WORK/cube.out")
+if awk -v s="$stages" 'BEGIN { n = split(s, a, " "); if (n != 7) exit 1;
+        for (k = 2; k <= n; ++k) if (a[k] + 0 > a[k - 1] + 0) exit 1; exit !(a[7] > 0) }'; then
+    pass; else fail "TT cube: stage counts '$stages' grow or are empty"; fi
+cube_entries=$(sed -n 's/^  entries \([0-9]*\),.*/\1/p' "$WORK/cube.out")
+if [[ $cube_entries == "$(($(wc -l <"$WORK/cube.csv") - 1))" ]]; then pass; else
+    fail "TT cube: --stats entries $cube_entries differ from the CSV rows"; fi
 
 "$BOUNDS" --help >"$WORK/help.out" 2>&1 && grep -q '^usage: caustics-bounds' "$WORK/help.out" \
     && pass || fail "--help"

@@ -88,7 +88,7 @@ TEST_F(ServerErrors, BadSpecsAreInvalidArgument) {
     });
     add("zero-area receiver", [&](auto& s) { s.mutable_receiver()->mutable_edge_v()->set_y(0); });
     add("no chain", [&](auto& s) { s.set_chain(v1::CHAIN_UNSPECIFIED); });
-    add("two-bounce chain", [&](auto& s) { s.set_chain(v1::CHAIN_RR); });
+    add("TT chain on a conductor", [&](auto& s) { s.set_chain(v1::CHAIN_TT); });
     add("T chain on a conductor", [&](auto& s) { s.set_chain(v1::CHAIN_T); });
     add("no objects", [&](auto& s) { s.clear_objects(); });
     add("duplicate object id", [&](auto& s) { *s.add_objects() = s.objects(0); });
@@ -122,26 +122,6 @@ TEST_F(ServerErrors, BadSpecsAreInvalidArgument) {
     EXPECT_NE(st.error_message().find("grid_resolution=16"), std::string::npos);
     const v1::GetStatsResponse s = stats(*m_stub);
     EXPECT_EQ(s.misses() + s.hits(), 0u);  // refused requests count nothing
-    expect_still_serving();
-}
-
-// A two-bounce plan (valid: RR over the conductor) is refused with the reason (issue 12: no
-// pair bounder yet), with its mesh missing or uploaded, no job runs, and the server keeps
-// serving.
-TEST_F(ServerErrors, TwoBounceSpecIsRefusedAsNotComputedYet) {
-    v1::PrecomputeSpec spec = spec_of(m_scene, Chain::R);
-    spec.set_chain(v1::CHAIN_RR);
-    for (const bool uploaded : {false, true}) {
-        if (uploaded)
-            upload_missing(*m_stub, m_scene, Chain::R);
-        const grpc::Status st = request_spec(spec);
-        EXPECT_EQ(st.error_code(), StatusCode::INVALID_ARGUMENT) << st.error_message();
-        EXPECT_NE(st.error_message().find("RR: two-bounce tables are not computed yet"),
-                  std::string::npos)
-            << uploaded << ": " << st.error_message();
-    }
-    const v1::GetStatsResponse s = stats(*m_stub);
-    EXPECT_EQ(s.misses() + s.hits(), 0u);  // refused: nothing queued or counted
     expect_still_serving();
 }
 

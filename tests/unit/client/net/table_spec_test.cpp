@@ -191,23 +191,21 @@ TEST(ProtoConvert, PlanRoundTripsThroughTheWire) {
     }
 }
 
-// Two-bounce chains (issue 12) are planned but not computed yet: a worker sends no request
-// for them (they are listed as skipped), and their plans survive the wire form unchanged
-// (chain, objects of both kinds, key), so the server can decode one and refuse it with
-// bounds::check_computable's reason.
-TEST(ProtoConvert, TwoBouncePlansAreNotSentButRoundTripTheWire) {
+// Two-bounce chains (issue 12) are requested like the others: the worker sends their
+// plans (chain, objects of both kinds, key), and they survive the wire form unchanged, so
+// the server decodes and validates them into the same key.
+TEST(ProtoConvert, TwoBouncePlansAreSentAndRoundTripTheWire) {
     std::string text = k_scene;
     replace(text, R"("effects": ["R", "T"])", R"("effects": ["R", "T", "RR", "RT", "TT"])");
     const scene::Scene sc = load(text.c_str());
     const SceneRequests requests = scene_requests(sc);
-    for (const bounds::TablePlan& t : requests.tables)
-        EXPECT_FALSE(table::is_two_bounce(t.chain)) << scene::chain_name(t.chain);
-    EXPECT_EQ(requests.tables.size(), 8u);  // R, T x 2 lights x 2 receivers
-    ASSERT_EQ(requests.skipped.size(), 3u);
-    EXPECT_EQ(requests.skipped[0].rfind("RR: two-bounce tables are not computed yet", 0), 0u);
-    const bounds::ScenePlan plan = bounds::plan_tables(sc);
-    ASSERT_EQ(plan.two_bounce.size(), 12u);  // RR, RT, TT x 2 x 2
-    for (const bounds::TablePlan& t : plan.two_bounce) {
+    EXPECT_EQ(requests.tables.size(), 20u);  // R, T, RR, RT, TT x 2 lights x 2 receivers
+    EXPECT_TRUE(requests.skipped.empty());
+    std::size_t two_bounce = 0;
+    for (const bounds::TablePlan& t : requests.tables) {
+        if (!table::is_two_bounce(t.chain))
+            continue;
+        ++two_bounce;
         v1::PrecomputeSpec spec;
         codec::plan_to_proto(t, &spec);
         std::string wire;
@@ -222,10 +220,8 @@ TEST(ProtoConvert, TwoBouncePlansAreNotSentButRoundTripTheWire) {
                                                                          : 1u);
         ASSERT_TRUE(bounds::validate_plan(*decoded).has_value());
         EXPECT_EQ(bounds::table_key(*decoded), t.key);
-        const auto refused = bounds::check_computable(*decoded);
-        ASSERT_FALSE(refused.has_value());
-        EXPECT_NE(refused.error().message.find("not computed yet"), std::string::npos);
     }
+    EXPECT_EQ(two_bounce, 12u);  // RR, RT, TT x 2 x 2
 }
 
 // Every parameter of bounds::for_each_bound_param is a field of caustics.v1.BoundingParams

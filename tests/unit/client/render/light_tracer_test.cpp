@@ -265,18 +265,17 @@ TEST(LightTracer, SceneCoverageEqualsComputedTables) {
     const auto from_tables = covered_chains(computed->tables);
     const auto from_scene = covered_chains(sc);
     // {R, T} x 2 lights x 2 receivers, then the two-bounce chains (the gold and the water
-    // quads see each other: RT and TR), which have no tables yet but are light-traced.
-    ASSERT_EQ(from_tables.size(), 8u);
+    // quads see each other: RT and TR), tables like the others.
+    ASSERT_EQ(from_tables.size(), 16u);
     ASSERT_EQ(from_scene.size(), 16u);
-    const std::vector<CoveredChain> one_bounce(from_scene.begin(), from_scene.begin() + 8);
-    EXPECT_EQ(from_tables, one_bounce);
+    EXPECT_EQ(from_tables, from_scene);
     for (std::size_t k = 8; k < 16; ++k) {
         EXPECT_EQ(from_scene[k].chain, k < 12 ? scene::Chain::RT : scene::Chain::TR) << k;
         EXPECT_EQ(from_scene[k].objects, (std::vector<std::uint32_t>{0, 2})) << k;
         EXPECT_EQ(from_scene[k].light, (k / 2) % 2) << k;
         EXPECT_EQ(from_scene[k].receiver, k % 2) << k;
     }
-    EXPECT_EQ(computed->skipped.size(), 2u);  // RT, TR: not computed yet
+    EXPECT_TRUE(computed->skipped.empty());
 }
 
 }  // namespace

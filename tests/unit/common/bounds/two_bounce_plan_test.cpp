@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Two-bounce table plans (issue 12): RR, RT, TR, TT are planned over the union of the
 // objects their vertices may use, keyed (IOR and vertex kind in the key), accepted by
-// validate_plan, but not computed yet: compute_tables lists them as skipped and
-// check_computable (the server's gate) refuses them.
+// validate_plan, and planned as tables like R and T (compute_tables computes them:
+// tests/unit/client/render/two_bounce_render_test.cpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -49,9 +49,9 @@ std::vector<std::uint32_t> object_ids(const TablePlan& p) {
 }
 
 const TablePlan& plan_of(const ScenePlan& plan, scene::Chain chain) {
-    const auto it = std::find_if(plan.two_bounce.begin(), plan.two_bounce.end(),
+    const auto it = std::find_if(plan.tables.begin(), plan.tables.end(),
                                  [&](const TablePlan& p) { return p.chain == chain; });
-    if (it == plan.two_bounce.end())
+    if (it == plan.tables.end())
         throw std::runtime_error("no plan for " + std::string(scene::chain_name(chain)));
     return *it;
 }
@@ -62,36 +62,26 @@ TEST(TwoBouncePlan, ChainsGetTheUnionOfTheirVertexObjects) {
               (std::vector<scene::Chain>{scene::Chain::R, scene::Chain::T, scene::Chain::RT,
                                          scene::Chain::TR, scene::Chain::TT}));
     const ScenePlan plan = plan_tables(sc);
-    ASSERT_EQ(plan.tables.size(), 2u);  // R, T: computed today
+    ASSERT_EQ(plan.tables.size(), 5u);  // in scene.effects order
     EXPECT_EQ(plan.tables[0].chain, scene::Chain::R);
     EXPECT_EQ(plan.tables[1].chain, scene::Chain::T);
-    ASSERT_EQ(plan.two_bounce.size(), 3u);
+    EXPECT_EQ(plan.tables[2].chain, scene::Chain::RT);
+    EXPECT_EQ(plan.tables[4].chain, scene::Chain::TT);
     EXPECT_EQ(object_ids(plan_of(plan, scene::Chain::RT)), (std::vector<std::uint32_t>{0, 1}));
     EXPECT_EQ(object_ids(plan_of(plan, scene::Chain::TR)), (std::vector<std::uint32_t>{0, 1}));
     EXPECT_EQ(object_ids(plan_of(plan, scene::Chain::TT)), (std::vector<std::uint32_t>{1}));
-    for (const TablePlan& p : plan.two_bounce) {
+    for (const TablePlan& p : plan.tables) {
         const auto ok = validate_plan(p);
         EXPECT_TRUE(ok.has_value()) << scene::chain_name(p.chain) << ": " << ok.error().message;
         EXPECT_EQ(p.key, table_key(p));
-        const auto refused = check_computable(p);
-        ASSERT_FALSE(refused.has_value());
-        EXPECT_NE(refused.error().message.find("two-bounce tables are not computed yet"),
-                  std::string::npos);
     }
-    for (const TablePlan& p : plan.tables)
-        EXPECT_TRUE(check_computable(p).has_value());
-    // One skipped line per two-bounce chain, naming it.
-    ASSERT_EQ(plan.skipped.size(), 3u);
-    EXPECT_EQ(plan.skipped[0].rfind("RT: two-bounce tables are not computed yet", 0), 0u)
-        << plan.skipped[0];
-    EXPECT_EQ(plan.skipped[2].rfind("TT: ", 0), 0u) << plan.skipped[2];
-    // The tables' cell limit counts the planned two-bounce tables too.
+    EXPECT_TRUE(plan.skipped.empty());
+    // The tables' cell limit counts the two-bounce tables too.
     EXPECT_EQ(planned_table_count(sc), 5u);
     // Every key is distinct (the chain is in the key).
     std::vector<table::TableKey> keys;
-    for (const auto* list : {&plan.tables, &plan.two_bounce})
-        for (const TablePlan& p : *list)
-            keys.push_back(p.key);
+    for (const TablePlan& p : plan.tables)
+        keys.push_back(p.key);
     std::sort(keys.begin(), keys.end());
     EXPECT_EQ(std::adjacent_find(keys.begin(), keys.end()), keys.end());
 }
@@ -159,23 +149,6 @@ TEST(TwoBouncePlan, ValidatePlanChecksEachVertexKind) {
     ASSERT_FALSE(bad.has_value());
     EXPECT_NE(bad.error().message.find("a T table needs dielectric objects"),
               std::string::npos);
-}
-
-TEST(TwoBouncePlan, ComputeTablesSkipsTwoBounceChainsWithTheReason) {
-    const scene::Scene sc = load(k_scene);
-    ComputeOptions options;
-    options.threads = 1;
-    options.progress = false;
-    auto computed = compute_tables(sc, options);
-    ASSERT_TRUE(computed) << computed.error().message;
-    ASSERT_EQ(computed->tables.size(), 2u);
-    EXPECT_EQ(computed->tables[0].chain(), scene::Chain::R);
-    EXPECT_EQ(computed->tables[1].chain(), scene::Chain::T);
-    ASSERT_EQ(computed->skipped.size(), 3u);
-    for (const std::string& line : computed->skipped)
-        EXPECT_NE(line.find("only --mode lighttrace renders this chain's caustics"),
-                  std::string::npos)
-            << line;
 }
 
 TEST(TwoBouncePlan, MixedChainNeedsBothKinds) {
