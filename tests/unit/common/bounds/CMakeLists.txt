@@ -8,6 +8,7 @@ caustics_add_unit_test(unit_bounds_tests
   pair_conservativeness_test.cpp
   pair_geometry_test.cpp
   pair_random_test.cpp
+  pair_table_test.cpp
   table_compute_test.cpp
   table_key_pin_test.cpp
   two_bounce_plan_test.cpp)
