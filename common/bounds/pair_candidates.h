@@ -12,16 +12,18 @@
 // triangle. Geometric-normal consistency, receiver facing side and visibility are NOT
 // used (a solver may add them). Self pairs (the same triangle at both vertices: equal
 // p0, e1, e2) are skipped: x2 - x1 then lies in one plane, a measure-zero set of paths
-// (§4.5, §7 #8). Degenerate triangles (zero area: no flux) are skipped.
+// (§4.5, §7 #8). Degenerate triangles (zero area: no flux) and triangles with a
+// non-finite corner or normal are skipped. Every triangle is enlarged by a relative 1e-6
+// about its centroid first (roots a solver accepts within its edge slack stay covered).
 //
 // Stages, cheapest first; a pair counted at stage k passed every test before it:
 //   all          |first| x |second|
 //   distinct     minus self pairs
-//   facing       per triangle: t1, t2 not degenerate; R at t1: the light can be on the
-//                front side somewhere on t1; T at t1: the refracted direction exists
-//                somewhere (not total internal reflection everywhere); R at t2: some
-//                receiver corner region can be in front of t2 (Bernstein bounds of the
-//                quadratic n(u, v) . (q - x(u, v)) over the triangle)
+//   facing       per triangle: t1, t2 usable; R at t1: the light can be on the front
+//                side somewhere on t1; T at t1: the refracted direction exists somewhere
+//                (not total internal reflection everywhere); R at t2: some receiver
+//                point can be in front of t2 (Bernstein bounds of the quadratic
+//                n(u, v) . (q - x(u, v)) over the triangle, q over the receiver quad)
 //   direction    BVH over vertex-2 triangles: the line x1 + tau d1, tau > 0, can meet
 //                t2's box, with d1 the interval box (outward rounded, plain interval
 //                sqrt) of the outgoing unit direction over 4^direction_depth pieces of t1
@@ -32,7 +34,7 @@
 //                T into a denser medium h || -n_inc, into a less dense one h || +n_inc,
 //                h = eta_prev w_prev + eta_next w_next), with direction cones of the
 //                whole triangles (rotation invariant, no frames); the receiver quad is
-//                split (up to 4^receiver_depth pieces) until a piece is possible
+//                split (up to 4^receiver_depth pieces) where its cone is too wide
 //   domain       the same test on sub-triangles of t1 (up to 4^domain_depth, §4.4 with
 //                the pieces kept separate, §7 #22), each paired with sub-triangles of t2
 //                (up to 4^second_domain_depth): the pair survives if one piece pair does

@@ -230,7 +230,7 @@ TEST(PairCandidatesOracle, OptionsAndThreads) {
 }
 
 // R and T alone are not two-bounce chains: no pairs, zero counts.
-TEST(PairCandidatesOracle, SingleBounceChainsGiveNothing) {
+TEST(PairCandidates, SingleBounceChainsGiveNothing) {
     const geometry::Mesh m = grid_mirror(0.0, 1.0, 2);
     std::vector<SpecularTriangle> tris;
     for (std::size_t t = 0; t < m.triangle_count(); ++t)
@@ -248,7 +248,7 @@ TEST(PairCandidatesOracle, SingleBounceChainsGiveNothing) {
 
 // §8.12: zero-area and non-finite triangles are skipped (no pair holds them, no NaN
 // reaches a test), the others still pair up.
-TEST(PairCandidatesOracle, DegenerateAndNonFiniteTrianglesSkipped) {
+TEST(PairCandidates, DegenerateAndNonFiniteTrianglesSkipped) {
     const geometry::Mesh a = grid_mirror(-1.0, 1.0, 2), b = grid_mirror(1.0, -1.0, 2);
     std::vector<SpecularTriangle> tris;
     for (const geometry::Mesh* m : {&a, &b})
@@ -292,6 +292,26 @@ TEST(PairCandidatesOracle, GlassSheetAndMirrorRTandTR) {
     const ChainCheck tr = check_chain(s, paths, Chain::TR);
     EXPECT_EQ(tr.missing, 0u);
     EXPECT_GE(tr.distinct_pairs, 50u);
+}
+
+// §8.14 two different objects: light through glass sheet A (y = 2.5) then sheet B (y = 1.5,
+// ior 1.33), each one interface; the lists hold both sheets.
+TEST(PairCandidatesOracle, TwoGlassSheetsTT) {
+    const PairScene s = make_scene("two sheets",
+                                   {{testing::wavy_sheet(8, 0.1, 1.0, Vec3(0.0, 2.5, 0.0), 1.0),
+                                     PhotonMaterial::dielectric, 1.5},
+                                    {testing::wavy_sheet(8, 0.1, 1.2, Vec3(0.1, 1.5, 0.0), 1.5),
+                                     PhotonMaterial::dielectric, 1.33}},
+                                   Vec3(0.2, 4.5, -0.3), floor_receiver());
+    const auto paths = trace_photons(s, k_photons, 51);
+    const ChainCheck c = check_chain(s, paths, Chain::TT);
+    EXPECT_EQ(c.missing, 0u);
+    EXPECT_GE(c.distinct_pairs, 100u);
+    // Every traced pair goes from sheet A (the first 128 triangles) to sheet B.
+    std::size_t cross = 0;
+    for (const TrianglePair& p : c.candidates)
+        cross += p.first < 128 && p.second >= 128;
+    EXPECT_GE(cross, c.distinct_pairs);
 }
 
 // A glass prism (§8.7): entry on one facet, exit through the adjacent one (shared edge).
