@@ -29,6 +29,14 @@ PairStageCounts& PairStageCounts::operator+=(const PairStageCounts& o) {
     return *this;
 }
 
+std::string describe(const PairStageCounts& c) {
+    return "all " + std::to_string(c.all) + ", distinct " + std::to_string(c.distinct) +
+           ", facing " + std::to_string(c.facing) + ", direction " +
+           std::to_string(c.direction) + ", sides " + std::to_string(c.sides) +
+           ", half_vector " + std::to_string(c.half_vector) + ", domain " +
+           std::to_string(c.domain);
+}
+
 namespace {
 
 using namespace pair_detail;

@@ -45,6 +45,7 @@
 #include <cstdint>
 #include <functional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "common/bounds/chain_polynomials.h"
@@ -66,6 +67,10 @@ struct PairStageCounts {
 
     PairStageCounts& operator+=(const PairStageCounts& o);
 };
+
+// Returns "all A, distinct B, facing C, direction D, sides E, half_vector F, domain G"
+// (one line for `--stats`).
+std::string describe(const PairStageCounts& counts);
 
 // Indices into the first-side and second-side triangle lists.
 struct TrianglePair {

@@ -246,6 +246,13 @@ TEST(PairCandidates, SingleBounceChainsGiveNothing) {
     }
 }
 
+TEST(PairCandidates, DescribeAndSum) {
+    PairStageCounts a{10, 9, 8, 7, 6, 5, 4}, b{1, 1, 1, 1, 1, 1, 1};
+    a += b;
+    EXPECT_EQ(bounds::describe(a),
+              "all 11, distinct 10, facing 9, direction 8, sides 7, half_vector 6, domain 5");
+}
+
 // §8.12: zero-area and non-finite triangles are skipped (no pair holds them, no NaN
 // reaches a test), the others still pair up.
 TEST(PairCandidates, DegenerateAndNonFiniteTrianglesSkipped) {
