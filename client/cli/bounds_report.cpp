@@ -48,7 +48,6 @@ namespace {
 
 // The --stats lines of a two-bounce table.
 std::string describe_pair_report(const table::Table& t, const bounds::TableReport& r) {
-    const bounds::PairStageCounts& c = r.pair_stages;
     const bounds::PairStats& s = r.pair_stats;
     const double pairs = static_cast<double>(std::max<std::size_t>(r.pairs, 1));
     const double nodes = static_cast<double>(std::max<long>(s.nodes, 1));
@@ -56,8 +55,7 @@ std::string describe_pair_report(const table::Table& t, const bounds::TableRepor
     std::snprintf(
         line, sizeof line,
         "table %s (key %s)\n"
-        "  triangles %zu; pairs by pruning stage: all %llu, distinct %llu, facing %llu, "
-        "direction %llu, sides %llu, half_vector %llu, domain %llu (candidates, %.3f s)\n"
+        "  triangles %zu; pairs by pruning stage: %s (candidates, %.3f s)\n"
         "  pairs bounded %ld, skipped %ld; nodes %ld (%.1f per pair), leaves %ld, "
         "discarded %ld, max depth %d\n"
         "  certified sub-domains %ld, uncertified leaves %ld, unbounded leaves %ld, "
@@ -65,11 +63,7 @@ std::string describe_pair_report(const table::Table& t, const bounds::TableRepor
         "  entries %zu, max per cell %zu, table bytes %zu\n"
         "  wall %.3f s; bounding CPU %.3f s = %.3f ms per pair, %.2f us per node\n",
         spec_name(r.spec).c_str(), hex(t.header().key).c_str(), r.triangles,
-        static_cast<unsigned long long>(c.all), static_cast<unsigned long long>(c.distinct),
-        static_cast<unsigned long long>(c.facing), static_cast<unsigned long long>(c.direction),
-        static_cast<unsigned long long>(c.sides),
-        static_cast<unsigned long long>(c.half_vector),
-        static_cast<unsigned long long>(c.domain), r.candidate_seconds, s.pairs, s.skipped,
+        bounds::describe(r.pair_stages).c_str(), r.candidate_seconds, s.pairs, s.skipped,
         s.nodes, static_cast<double>(s.nodes) / pairs, s.leaves, s.discarded, s.max_depth,
         s.certified_groups, s.uncertified_leaves, s.unbounded_leaves, s.unresolved_leaves,
         s.node_cap_hits, static_cast<std::size_t>(t.entry_count()),
