@@ -8,8 +8,8 @@
 # 16 x 16 grid) in every mode and reads the EXR files back with caustics-imgdiff:
 # provenance attributes, determinism across runs and thread counts, tiles that add up to
 # the whole image, irradiance maps (one and two receivers), the PNG preview, the time
-# budget, and the glass slab (slab.obj: TT light-traced, skipped with a warning by bounded
-# mode). Then feeds broken inputs and checks: the exit status (1 bad input, 2 usage), a
+# budget, the glass slab (slab.obj: T, TT light-traced) and a glass cube (TT from a pair
+# table in bounded mode). Then feeds broken inputs and checks: the exit status (1 bad input, 2 usage), a
 # message naming the file / flag, and no output (or temporary) file left behind; an
 # existing output is not clobbered by a failed run. Every check runs; exit 1 if any failed.
 set -euo pipefail
@@ -204,7 +204,7 @@ expect_ok map2
     fail "two receivers: expected maps.0.exr and maps.1.exr only"
 expect_attr maps.1.exr receiver 1
 
-# ---- 5b. two-bounce chains: light-traced, skipped with a reason by the table modes -------
+# ---- 5b. two-bounce chains: light-traced, and rendered from pair tables by the table modes
 cat >slab.json <<SLAB
 {
   "format": "caustics-scene/1",
@@ -227,10 +227,59 @@ grep -q '^lighttrace: photons follow chains T, TT$' slab_lt.out && pass ||
     fail "lighttrace on the slab: no 'photons follow chains T, TT' line"
 awk -v m="$(diff_field slab_lt.exr slab_lt.exr 4 --layer caustic)" 'BEGIN { exit !(m > 0) }' &&
     pass || fail "lighttrace on the slab: caustic AOV is black"
-run slab_b slab.json --out slab_b.exr -q --mode bounded --spp 1 --threads 2
-expect_ok slab_b
-grep -q 'warning: TT: two-bounce tables are not computed yet: no table, so only --mode lighttrace' \
-    slab_b.err && pass || fail "bounded on the slab: no TT warning: $(cat slab_b.err)"
+# The table modes render TT from a pair table: a glass cube (12 triangles, flat faces)
+# keeps the precompute short. Its caustic AOV is lit in bounded mode, and no chain is
+# reported skipped.
+cat >cube.obj <<'CUBE'
+v -0.5 0.5 -0.5
+v 0.5 0.5 -0.5
+v 0.5 0.5 0.5
+v -0.5 0.5 0.5
+v -0.5 1.5 -0.5
+v 0.5 1.5 -0.5
+v 0.5 1.5 0.5
+v -0.5 1.5 0.5
+vn 0 -1 0
+vn 0 1 0
+vn 1 0 0
+vn -1 0 0
+vn 0 0 1
+vn 0 0 -1
+f 1//1 2//1 3//1
+f 1//1 3//1 4//1
+f 5//2 8//2 7//2
+f 5//2 7//2 6//2
+f 2//3 6//3 7//3
+f 2//3 7//3 3//3
+f 1//4 4//4 8//4
+f 1//4 8//4 5//4
+f 4//5 3//5 7//5
+f 4//5 7//5 8//5
+f 1//6 5//6 6//6
+f 1//6 6//6 2//6
+CUBE
+cat >cube.json <<'CUBEJSON'
+{
+  "format": "caustics-scene/1",
+  "camera": {"eye": [2.5, 1.2, 2.5], "target": [0, 0.3, 0], "width": 32, "height": 18},
+  "lights": [{"type": "point", "position": [0.2, 3, 0.1], "intensity": [30, 30, 30]}],
+  "materials": {"glass": {"type": "dielectric", "ior": 1.5},
+                "floor": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]}},
+  "objects": [
+    {"mesh": "cube.obj", "material": "glass"},
+    {"quad": {"origin": [-3, 0, 3], "edge_u": [6, 0, 0], "edge_v": [0, 0, -6]},
+     "material": "floor", "receiver": true}
+  ],
+  "caustics": {"effects": ["TT"], "grid_resolution": 8, "alpha": 4, "sigma": 1e-3,
+               "min_box": 1e-2}
+}
+CUBEJSON
+run cube_b cube.json --out cube_b.exr -q --mode bounded --spp 2 --threads 2
+expect_ok cube_b
+awk -v m="$(diff_field cube_b.exr cube_b.exr 4 --layer caustic)" 'BEGIN { exit !(m > 0) }' &&
+    pass || fail "bounded on the glass cube: caustic AOV is black"
+grep -q 'two-bounce\|skipped\|not computed' cube_b.err &&
+    fail "bounded on the glass cube: a chain reported skipped: $(cat cube_b.err)" || pass
 
 # ---- 6. preview, time budget, help ------------------------------------------------------
 run preview scene.json --out p.exr --preview p.png -q
