@@ -62,7 +62,8 @@ inline constexpr const char* k_slab_scene = R"({
 
 // Facing mirrors (RR): a wavy gold sheet (sheet.obj: wavy_sheet(3, 0.03)) at y = 0 facing
 // up and a silver quad above it facing down and +x (normal (0.5, -0.866, 0)), which sends
-// the light the sheet reflects up onto a wall receiver at x = 2 facing -x.
+// the light the sheet reflects up onto a wall receiver at x = 2 facing -x, inside the
+// RR footprint (no cell holds a thin lit sliver that uniform cell points would rarely hit).
 inline constexpr const char* k_mirrors_scene = R"({
   "format": "caustics-scene/1",
   "camera": {"eye": [0.6, 0.6, 0.4], "target": [2, 0.5, 0], "up": [0, 1, 0], "fov_deg": 90,
@@ -77,7 +78,7 @@ inline constexpr const char* k_mirrors_scene = R"({
     {"mesh": "sheet.obj", "material": "gold"},
     {"quad": {"origin": [-0.5196, 1.2, -0.6], "edge_u": [1.0392, 0.6, 0], "edge_v": [0, 0, 1.2]},
      "material": "silver"},
-    {"quad": {"origin": [2, -1, 1.5], "edge_u": [0, 3, 0], "edge_v": [0, 0, -3]},
+    {"quad": {"origin": [2, -0.9, 1.0], "edge_u": [0, 2, 0], "edge_v": [0, 0, -2]},
      "material": "wall", "receiver": true}
   ],
   "caustics": {"effects": ["RR"], "grid_resolution": 8, "alpha": 2.0, "sigma": 1e-4,
