@@ -50,7 +50,7 @@ TwoVertexPoint point_of(const ChainVertex& first, const ChainVertex& second, con
     p.v1 = v1;
     p.x1 = vec_of(c.x1);
     p.r = c.r.v;
-    p.d0 = vec_of(c.w0);
+    p.d0 = unit_or_zero(vec_of(c.d0));
     p.n1 = unit_or_zero(vec_of(c.n1));
     if (!c.defined)
         return p;
@@ -61,14 +61,14 @@ TwoVertexPoint point_of(const ChainVertex& first, const ChainVertex& second, con
     p.d1 = unit_or_zero(vec_of(c.d1));
     p.u2 = c.u2.v;
     p.v2 = c.v2.v;
-    p.tau1 = c.tau1.v;
+    p.tau1 = c.tau1.v * glm::length(vec_of(c.d1));  // d1 is not unit: a distance
     p.x2 = vec_of(c.x2);
     p.n2 = unit_or_zero(vec_of(c.n2));
     p.d2 = unit_or_zero(vec_of(c.d2));
     p.u3 = c.u3.v;
     p.v3 = c.v3.v;
-    p.tau2 = c.tau2.v;
-    p.x3 = p.x2 + p.tau2 * vec_of(c.d2);
+    p.tau2 = c.tau2.v * glm::length(vec_of(c.d2));
+    p.x3 = p.x2 + c.tau2.v * vec_of(c.d2);
     p.du3[0] = c.u3.du;
     p.du3[1] = c.u3.dv;
     p.dv3[0] = c.v3.du;
@@ -119,6 +119,19 @@ bool surely_inadmissible(const TwoVertexBoxImage& m, const ChainVertex& first,
     for (const Interval& x : all)
         if (x.is_empty())
             return true;  // no real value anywhere on the box: the map is undefined there
+    // T2-insideness and tau1 > 0 in homogeneous form: u2_hat, v2_hat, w2_hat >= 0 and
+    // tau1_hat > 0 for kappa2 > 0, all reversed for kappa2 < 0 (also where kappa2 straddles
+    // 0 and the ratios are unbounded); tau2_hat kappa3 > 0 likewise.
+    const bool plus2 = m.kappa2.upper() > 0.0 && m.u2_hat.upper() >= 0.0 &&
+                       m.v2_hat.upper() >= 0.0 && m.w2_hat.upper() >= 0.0 &&
+                       m.tau1_hat.upper() > 0.0;
+    const bool minus2 = m.kappa2.lower() < 0.0 && m.u2_hat.lower() <= 0.0 &&
+                        m.v2_hat.lower() <= 0.0 && m.w2_hat.lower() <= 0.0 &&
+                        m.tau1_hat.lower() < 0.0;
+    const bool plus3 = m.kappa3.upper() > 0.0 && m.tau2_hat.upper() > 0.0;
+    const bool minus3 = m.kappa3.lower() < 0.0 && m.tau2_hat.lower() < 0.0;
+    if (!(plus2 || minus2) || !(plus3 || minus3))
+        return true;
     return s1.lower() > 1.0 || box.u0 + box.du < 0.0 || box.v0 + box.dv < 0.0 ||
            below(m.light1, first.event, b.entering1 || first.event == Event::reflection) ||
            (first.event == Event::reflection && !(m.geo1.upper() > 0.0)) ||
@@ -146,6 +159,23 @@ void fill_values(TwoVertexBoxImage& m, const Chain<S>& c) {
     m.facing = part(c.facing);
     m.k1 = part(c.k1);
     m.k2 = part(c.k2);
+    m.kappa2 = part(c.hit2.kappa);
+    m.u2_hat = part(c.hit2.a);
+    m.v2_hat = part(c.hit2.b);
+    m.w2_hat = part(c.hit2.c);
+    m.tau1_hat = part(c.hit2.tau);
+    m.kappa3 = part(c.hit3.kappa);
+    m.u3_hat = part(c.hit3.a);
+    m.v3_hat = part(c.hit3.b);
+    m.tau2_hat = part(c.hit3.tau);
+}
+
+void tighten(Interval& natural, const Dual<Interval>& q, const Interval& at_mid,
+             const Interval* span) {
+    Dual<Interval> t = q;
+    t.v = natural;
+    detail::tighten(t, at_mid, span);
+    natural = t.v;
 }
 
 }  // namespace
@@ -188,13 +218,39 @@ TwoVertexBoxImage evaluate_two_vertex_box(const ChainVertex& first, const ChainV
     using DI = Dual<Interval>;
     const DI u{Interval(box.u0, box.u0 + box.du), Interval(1.0), Interval(0.0)};
     const DI v{Interval(box.v0, box.v0 + box.dv), Interval(0.0), Interval(1.0)};
-    const Chain<DI> c = detail::chain(first, second, light, receiver, u, v, branch, false);
+    // The chain at the box midpoint first: its values centre the mean value forms of the
+    // intermediates (detail::chain) and feed the Krawczyk test.
     TwoVertexBoxImage m;
+    m.u_mid = box.u0 + 0.5 * box.du;
+    m.v_mid = box.v0 + 0.5 * box.dv;
+    const Chain<Interval> cm = detail::chain(first, second, light, receiver, Interval(m.u_mid),
+                                             Interval(m.v_mid), branch, false);
+    const Interval span[2] = {u.v - m.u_mid, v.v - m.v_mid};
+    const Chain<DI> c = detail::chain(first, second, light, receiver, u, v, branch, false,
+                                      cm.defined ? &cm : nullptr, span);
     if (!c.defined || degenerate(first, second, receiver)) {
-        m.empty = true;
+        m.empty = m.undefined = true;
         return m;
     }
     fill_values(m, c);
+    if (cm.defined) {
+        m.u3_mid = cm.u3;
+        m.v3_mid = cm.v3;
+        tighten(m.light1, c.light1, cm.light1, span);
+        tighten(m.geo1, c.geo1, cm.geo1, span);
+        tighten(m.in2, c.in2, cm.in2, span);
+        tighten(m.geo2, c.geo2, cm.geo2, span);
+        tighten(m.facing, c.facing, cm.facing, span);
+        tighten(m.kappa2, c.hit2.kappa, cm.hit2.kappa, span);
+        tighten(m.u2_hat, c.hit2.a, cm.hit2.a, span);
+        tighten(m.v2_hat, c.hit2.b, cm.hit2.b, span);
+        tighten(m.w2_hat, c.hit2.c, cm.hit2.c, span);
+        tighten(m.tau1_hat, c.hit2.tau, cm.hit2.tau, span);
+        tighten(m.kappa3, c.hit3.kappa, cm.hit3.kappa, span);
+        tighten(m.u3_hat, c.hit3.a, cm.hit3.a, span);
+        tighten(m.v3_hat, c.hit3.b, cm.hit3.b, span);
+        tighten(m.tau2_hat, c.hit3.tau, cm.hit3.tau, span);
+    }
     m.du2[0] = c.u2.du;
     m.du2[1] = c.u2.dv;
     m.dv2[0] = c.v2.du;
@@ -220,7 +276,7 @@ TwoVertexBoxImage evaluate_two_vertex_box_values(const ChainVertex& first,
     m.du2[0] = m.du2[1] = m.dv2[0] = m.dv2[1] = entire();
     m.du3[0] = m.du3[1] = m.dv3[0] = m.dv3[1] = m.det = entire();
     if (!c.defined || degenerate(first, second, receiver)) {
-        m.empty = true;
+        m.empty = m.undefined = true;
         return m;
     }
     fill_values(m, c);

@@ -84,8 +84,11 @@ TwoVertexPoint evaluate_two_vertex_on(const ChainVertex& first, const ChainVerte
 // Interval image of the box [u0, u0 + du] x [v0, v0 + dv] of (u1, v1) on one branch:
 // every field encloses (outward rounded) the value of its quantity at every point of the
 // box where the branch's map is defined and TIR-free (entire() where it cannot be
-// bounded, e.g. a denominator straddling 0). Sign quantities (> 0 at every admissible
-// point of the branch, rules of evaluate_two_vertex):
+// bounded, e.g. a denominator straddling 0); the natural interval extension of the
+// homogeneous chain (§1), intersected with the mean value form where the derivative
+// enclosures are finite. Sign quantities (> 0 at every admissible point of the branch,
+// rules of evaluate_two_vertex; directions d0, d1, d2 enter as positive multiples of the
+// unit ones, so only the signs of light1, tau1, in2, tau2, facing are meaningful):
 //   light1  n1 . (light - x1)  times +1 (R, T entering) or -1 (T leaving)
 //   geo1    (g1 . (light - x1)) (g1 . n1)                       (R only, else [1, 1])
 //   tau1    x2 = x1 + tau1 d1
@@ -101,10 +104,26 @@ TwoVertexPoint evaluate_two_vertex_on(const ChainVertex& first, const ChainVerte
 // not meaningful. (u3, v3) in [0, 1]^2 is NOT part of `empty` (targets may be outside).
 struct TwoVertexBoxImage {
     bool empty = false;
+    // The map is undefined at every point of the box (TIR everywhere, degenerate
+    // geometry): empty is set and no other field is an enclosure of anything.
+    bool undefined = false;
     math::Interval u2, v2, w2, u3, v3;
     math::Interval du2[2], dv2[2], du3[2], dv3[2];  // d/d(u1), d/d(v1)
     math::Interval det;                             // det d(u3, v3)/d(u1, v1)
     math::Interval light1, geo1, tau1, in2, geo2, tau2, facing, k1, k2;
+    // Homogeneous (Cramer) form of the two plane hits, valid also where a denominator
+    // straddles 0: u2 = u2_hat / kappa2, v2 = v2_hat / kappa2, w2 = w2_hat / kappa2,
+    // tau1 = tau1_hat / kappa2; u3 = u3_hat / kappa3, v3 = v3_hat / kappa3, tau2 = tau2_hat
+    // / kappa3 (tau1, tau2 up to a positive factor). `empty` uses them (an admissible
+    // point has u2_hat, v2_hat, w2_hat >= 0 and tau1_hat > 0 times sign(kappa2) ...);
+    // a target (u3*, v3*) is missed when u3_hat - u3* kappa3 or v3_hat - v3* kappa3
+    // excludes 0.
+    math::Interval kappa2, u2_hat, v2_hat, w2_hat, tau1_hat;
+    math::Interval kappa3, u3_hat, v3_hat, tau2_hat;
+    // evaluate_two_vertex_box only: the midpoint (u_mid, v_mid) of the box and the
+    // enclosures of u3, v3 there (entire() where the map is undefined at it).
+    double u_mid = 0.0, v_mid = 0.0;
+    math::Interval u3_mid = math::Interval::entire(), v3_mid = math::Interval::entire();
 };
 
 TwoVertexBoxImage evaluate_two_vertex_box(const ChainVertex& first, const ChainVertex& second,

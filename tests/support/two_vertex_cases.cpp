@@ -2,6 +2,7 @@
 // Seeded random two-vertex configurations (two_vertex_cases.h).
 #include "tests/support/two_vertex_cases.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -36,7 +37,9 @@ Vec3 within_cone(std::mt19937_64& rng, const Vec3& axis, Real max_deg) {
 // corners at angles ~120 deg apart, radius in [0.4, 1.2] * size; shading normals within
 // max_deg of `face`.
 SpecularTriangle random_triangle(std::mt19937_64& rng, const Vec3& center, const Vec3& face,
-                                 Real size, Real max_deg) {
+                                 Real size, Real max_deg, Real spread_deg) {
+    const Real spread = std::min(spread_deg, max_deg);
+    const Vec3 tilt = within_cone(rng, face, max_deg - spread);
     Vec3 a = glm::cross(face, random_unit(rng));
     while (glm::length(a) < 1e-3)
         a = glm::cross(face, random_unit(rng));
@@ -48,7 +51,7 @@ SpecularTriangle random_triangle(std::mt19937_64& rng, const Vec3& center, const
         const Real rad = size * Uni(0.4, 1.2)(rng);
         t.p[static_cast<std::size_t>(k)] =
             center + rad * (std::cos(ang) * a + std::sin(ang) * b);
-        t.n[static_cast<std::size_t>(k)] = within_cone(rng, face, max_deg);
+        t.n[static_cast<std::size_t>(k)] = within_cone(rng, tilt, spread);
     }
     return t;
 }
@@ -104,13 +107,14 @@ solve::ChainVertex to_solver(const OracleVertex& v) {
 }
 
 bool random_two_vertex_setup(std::mt19937_64& rng, TwoChain c, Real ior, TwoVertexSetup& setup,
-                             Real& u1, Real& v1, Real max_normal_deg) {
+                             Real& u1, Real& v1, Real max_normal_deg, Real corner_spread_deg) {
     setup = TwoVertexSetup{};
     setup.first.event = first_event(c);
     setup.second.event = second_event(c);
     setup.first.ior = setup.second.ior = ior;
     const Vec3 f1 = random_unit(rng);
-    setup.first.tri = random_triangle(rng, Vec3(0.0), f1, 1.0, max_normal_deg);
+    setup.first.tri =
+        random_triangle(rng, Vec3(0.0), f1, 0.3, max_normal_deg, corner_spread_deg);
     // The light: in front for R; either side for T (entering or leaving).
     const bool front1 = setup.first.event == SpecularEvent::reflection || Uni(0, 1)(rng) < 0.5;
     setup.light = Uni(2.0, 5.0)(rng) * within_cone(rng, front1 ? f1 : -f1, 75.0);
@@ -129,7 +133,8 @@ bool random_two_vertex_setup(std::mt19937_64& rng, TwoChain c, Real ior, TwoVert
     const Vec3 x2 = x1 + Uni(0.6, 2.5)(rng) * d1;
     const bool front2 = setup.second.event == SpecularEvent::reflection || Uni(0, 1)(rng) < 0.5;
     const Vec3 f2 = within_cone(rng, front2 ? -d1 : d1, 70.0);
-    setup.second.tri = random_triangle(rng, x2, f2, Uni(0.3, 1.0)(rng), max_normal_deg);
+    setup.second.tri =
+        random_triangle(rng, x2, f2, Uni(0.15, 0.5)(rng), max_normal_deg, corner_spread_deg);
     const geometry::Receiver t2_frame{setup.second.tri.p[0],
                                       setup.second.tri.p[1] - setup.second.tri.p[0],
                                       setup.second.tri.p[2] - setup.second.tri.p[0]};

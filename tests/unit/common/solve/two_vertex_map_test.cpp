@@ -196,31 +196,38 @@ TEST(TwoVertexMap, BoxImageEnclosesPointEvaluations) {
                             if (m.empty)
                                 continue;
                             ++checked;
-                            const double pv[] = {p.u2,     p.v2,     p.u3,     p.v3,   p.du3[0],
-                                                 p.du3[1], p.dv3[0], p.dv3[1], p.tau1, p.tau2};
+                            const double pv[] = {p.u2,     p.v2,     p.u3,     p.v3,
+                                                 p.du3[0], p.du3[1], p.dv3[0], p.dv3[1]};
                             const Interval iv[] = {m.u2,     m.v2,     m.u3,     m.v3,
-                                                   m.du3[0], m.du3[1], m.dv3[0], m.dv3[1],
-                                                   m.tau1,   m.tau2};
-                            for (int q = 0; q < 10; ++q)
+                                                   m.du3[0], m.du3[1], m.dv3[0], m.dv3[1]};
+                            for (int q = 0; q < 8; ++q)
                                 outside += iv[q].contains(pv[q]) ? 0 : 1;
+                            outside +=
+                                m.w2.contains(1.0 - p.u2 - p.v2) ||
+                                        std::fabs(1.0 - p.u2 - p.v2 - m.w2.lower()) < 1e-12
+                                    ? 0
+                                    : 1;
                             outside += m.det.contains(p.det) ? 0 : 1;
                             outside += mv.u3.contains(p.u3) && mv.v3.contains(p.v3) ? 0 : 1;
-                            // Sign quantities recomputed from the point's geometry.
+                            // Sign quantities (positive multiples of geometric ones): the
+                            // image must allow the point's sign.
+                            auto sign_ok = [](const Interval& x, double value) {
+                                return value > 0.0   ? x.upper() > 0.0
+                                       : value < 0.0 ? x.lower() < 0.0
+                                                     : x.contains(0.0);
+                            };
                             const bounds::SpecularTriangle& t1 = d.first.tri;
                             const Vec3 n1 = t1.n0 + u * t1.dn1 + v * t1.dn2;
                             const double l1 = glm::dot(n1, d.setup.light - p.x1);
                             const double s1 =
                                 d.first.event == Event::refraction && !br.entering1 ? -l1 : l1;
-                            outside += m.light1.contains(s1) ? 0 : 1;
                             const double facing =
                                 -glm::dot(p.d2, d.setup.receiver.scaled_normal());
-                            // facing uses the unit d2 in the point, the chain's d2 has |d2|
-                            // = 1 up to rounding: compare with a relative slack.
-                            outside +=
-                                (m.facing.lower() <= facing + 1e-12 * std::fabs(facing) &&
-                                 facing - 1e-12 * std::fabs(facing) <= m.facing.upper())
-                                    ? 0
-                                    : 1;
+                            const bool signs =
+                                sign_ok(m.light1, s1) && sign_ok(m.tau1, p.tau1) &&
+                                sign_ok(m.tau2, p.tau2) && sign_ok(m.facing, facing) &&
+                                sign_ok(mv.tau1, p.tau1) && sign_ok(mv.facing, facing);
+                            outside += signs ? 0 : 1;
                         }
                     }
                 }
