@@ -103,7 +103,7 @@ TEST(TwoVertexSolve, RandomConfigurationsRecoverTracedPaths) {
         "%ld targets, %ld missing, %ld paths, irradiance checked %ld (worst rel %.3g), "
         "work exceeded %ld, boxes per solve %.0f\n",
         t.targets, t.missing, t.paths, t.irr_checked, t.worst_irr, t.work_exceeded,
-        static_cast<double>(t.boxes) / t.targets);
+        static_cast<double>(t.boxes) / static_cast<double>(t.targets));
 }
 
 // The rigorous search alone on fewer configurations (the reference of the fast path).
@@ -248,11 +248,12 @@ TEST(TwoVertexSolve, MeshPhotonPathsAreFound) {
             "%s: %ld targets, %ld missing, %ld paths, irradiance checked %ld, work "
             "exceeded %ld, boxes per solve %.0f\n",
             m.name, one.targets, one.missing, one.paths, one.irr_checked, one.work_exceeded,
-            static_cast<double>(one.boxes) / one.targets);
+            static_cast<double>(one.boxes) / static_cast<double>(one.targets));
         // The coarse ball's grazing exits (near-critical angles over large parts of T1)
         // need more than max_boxes in some solves; elsewhere the cap is never reached.
-        if (std::string(m.name).find("ball80") == std::string::npos)
+        if (std::string(m.name).find("ball80") == std::string::npos) {
             EXPECT_EQ(one.work_exceeded, 0) << m.name;
+        }
         t.targets += one.targets;
         t.missing += one.missing;
         t.bad_paths += one.bad_paths;
