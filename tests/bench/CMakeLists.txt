@@ -57,3 +57,11 @@ add_test(NAME accuracy_time_smoke
           --build ${PROJECT_BINARY_DIR} --out ${CMAKE_CURRENT_BINARY_DIR}/perf-smoke
           --meshes ${CAUSTICS_TEST_MESHES_DIR})
 set_tests_properties(accuracy_time_smoke PROPERTIES LABELS "bench;smoke")
+
+# Time per two-vertex solve (solve_two_vertex_paths, TT) on a glass mesh's triangle pairs
+# (issue 12). Smoke test: a few targets on slab.obj; exit 1 if a traced path is not found.
+add_executable(caustics-two-vertex-bench two_vertex_bench.cpp)
+target_link_libraries(caustics-two-vertex-bench PRIVATE caustics_test_support caustics_warnings)
+add_test(NAME two_vertex_bench_smoke
+  COMMAND caustics-two-vertex-bench ${CAUSTICS_TEST_MESHES_DIR}/slab.obj --targets 5 --reps 1)
+set_tests_properties(two_vertex_bench_smoke PROPERTIES LABELS "bench;smoke")

@@ -64,8 +64,9 @@ void expect_found(const ct::TwoVertexSetup& s, double u1, double v1, const char*
             continue;
         found = true;
         const ct::IrradianceEstimate e = ct::two_vertex_irradiance_fd(s, u1, v1);
-        if (e.reliable)
+        if (e.reliable) {
             EXPECT_NEAR(p.irradiance, e.value, 1e-4 * e.value + 2.0 * e.error) << what;
+        }
     }
     EXPECT_TRUE(found) << what << " (" << u1 << ", " << v1 << "): " << r.paths.size()
                        << " paths, " << r.stats.boxes << " boxes";
@@ -246,8 +247,9 @@ TEST(TwoVertexHardCases, ReceiverOrSecondTriangleBehindAVertex) {
         for (Vec3& pt : t2_behind.second.tri.p)
             pt = hit->x1 - (pt - hit->x1);
         const auto th = ct::extend_two_vertex(t2_behind, u1, v1);
-        if (th)
+        if (th) {
             EXPECT_FALSE(th->admissible);
+        }
         for (int i = 0; i <= 4; ++i) {
             const TwoVertexSolveResult r2 = solve(t2_behind, i / 4.0, 0.5);
             for (const TwoVertexPath& p : r2.paths) {
