@@ -6,7 +6,9 @@
 // with P_T = min(gamma B_T, 1) drawn by table::CellSampler (P = 1 in enumerate mode),
 // E_j = solve::SpecularPath::irradiance (unit intensity, no Fresnel), F_j the conductor
 // Fresnel (complex IOR, per channel) or dielectric transmittance 1 - F (path_irradiance
-// is a flux ratio, so no eta^2 factor), and both segments' visibility.
+// is a flux ratio, so no eta^2 factor), and both segments' visibility. Two-bounce tuples
+// are ordered triangle pairs: E_j from solve::solve_two_vertex_paths, F_j the product of
+// both vertices' factors, visibility of all three segments (caustic_pairs.cpp).
 //
 // Conventions shared with the light tracer (so that all modes estimate the same image):
 //  - Caustics are estimated on receivers only (the quads with tables); other diffuse
