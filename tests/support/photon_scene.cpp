@@ -47,11 +47,11 @@ geometry::Mesh load_translated(const std::filesystem::path& path, const Vec3& of
     return std::move(*mesh);
 }
 
-geometry::Mesh grid_mirror(double x0, double facing, int res) {
+geometry::Mesh grid_mirror(double x0, double facing, int res, double bulge) {
     auto vertex = [&](int i, int j, Vec3& p, Vec3& n) {
         const double y = 0.5 + 2.0 * i / res, z = -1.0 + 2.0 * j / res;
         p = Vec3(x0, y, z);
-        n = glm::normalize(Vec3(facing, 0.25 * (y - 1.5), 0.25 * z));
+        n = glm::normalize(Vec3(facing, bulge * (y - 1.5), bulge * z));
     };
     std::vector<SpecularTriangle> tris;
     for (int i = 0; i < res; ++i)

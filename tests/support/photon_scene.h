@@ -42,8 +42,9 @@ geometry::Receiver floor_receiver();
 geometry::Mesh load_translated(const std::filesystem::path& path, const Vec3& offset);
 
 // A planar res x res grid mirror in the plane x = x0 (y in [0.5, 2.5], z in [-1, 1]),
-// facing `facing` (+1: +x) with curved shading normals (a convex bulge); g along them.
-geometry::Mesh grid_mirror(double x0, double facing, int res);
+// facing `facing` (+1: +x) with curved shading normals (a convex bulge: n ~ (facing,
+// bulge (y - 1.5), bulge z)); g along the facing direction.
+geometry::Mesh grid_mirror(double x0, double facing, int res, double bulge = 0.25);
 
 // Traces `count` photons (seeded per chunk of 1000, all cores) towards the bounding
 // sphere of the objects; the result does not depend on the thread count.

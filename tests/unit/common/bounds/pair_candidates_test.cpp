@@ -198,6 +198,21 @@ TEST(PairCandidatesOracle, GrazingLightOnMirrorRR) {
     EXPECT_GE(c.distinct_pairs, 50u);
 }
 
+// Mirror A of 8 large triangles with strongly curved normals: the light's side changes
+// within most of them, so photons leave triangles lit on part of their area only (the
+// `facing` stage must keep a triangle lit anywhere on it, not only one lit everywhere).
+TEST(PairCandidatesOracle, PartlyLitMirrorTrianglesRR) {
+    const PairScene s =
+        make_scene("partly lit mirror",
+                   {{grid_mirror(-1.0, 1.0, 2, 0.6), PhotonMaterial::conductor, 1.0},
+                    {grid_mirror(1.0, -1.0, 8), PhotonMaterial::conductor, 1.0}},
+                   Vec3(-0.6, 2.4, 0.1), floor_receiver());
+    const auto paths = trace_photons(s, k_photons, 23);
+    const ChainCheck c = check_chain(s, paths, Chain::RR);
+    EXPECT_EQ(c.missing, 0u);
+    EXPECT_GE(c.distinct_pairs, 50u);
+}
+
 // Coarser options (no pieces, no receiver split, no domain stage) and one thread: still
 // sound, never fewer candidates than the defaults, and the default result does not depend
 // on the thread count.
