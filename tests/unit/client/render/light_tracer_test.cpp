@@ -26,32 +26,7 @@ using testing_scenes::CellStats;
 using testing_scenes::gauss_cell_mean;
 using testing_scenes::load_scene_text;
 using testing_scenes::mirror_scene;
-
-// Traces `photons` photons of light 0 in batches of 4096 (SampleRng streams = batch) and
-// accumulates per-cell sums of the estimator terms X_k = Phi_k / A_cell of receiver 0.
-CellStats trace_cells(const LightTracer& lt, const scene::Scene& sc, std::uint64_t photons,
-                      std::uint64_t seed) {
-    const scene::SceneReceiver& rec = sc.receivers[0];
-    const int res = sc.caustics.grid_resolution;
-    CellStats stats(res);
-    const double cell_area = rec.quad.area() / (res * res);
-    LightTraceStats counters;
-    constexpr std::uint64_t k_batch = 4096;
-    for (std::uint64_t b = 0; b * k_batch < photons; ++b) {
-        SampleRng rng(seed, b, 0);
-        for (std::uint64_t k = b * k_batch; k < std::min(photons, (b + 1) * k_batch); ++k) {
-            const auto hit = lt.trace_photon(0, photons, rng, &counters);
-            if (!hit)
-                continue;
-            EXPECT_EQ(hit->receiver, 0u);
-            const geometry::CellIndex c = rec.quad.cell_of_point(hit->point, res);
-            stats.add(c.i, c.j, hit->flux / cell_area);
-        }
-    }
-    EXPECT_EQ(counters.emitted, photons);
-    stats.photons = photons;
-    return stats;
-}
+using testing_scenes::trace_cells;
 
 TEST(LightTracer, FlatMirrorMatchesMirroredLightPerChannel) {
     const scene::Scene sc = load_scene_text(mirror_scene(true, false, "\"auto\""));
@@ -289,8 +264,19 @@ TEST(LightTracer, SceneCoverageEqualsComputedTables) {
     ASSERT_TRUE(computed) << computed.error().message;
     const auto from_tables = covered_chains(computed->tables);
     const auto from_scene = covered_chains(sc);
-    EXPECT_EQ(from_tables, from_scene);
-    EXPECT_EQ(from_scene.size(), 8u);  // {R, T} x 2 lights x 2 receivers
+    // {R, T} x 2 lights x 2 receivers, then the two-bounce chains (the gold and the water
+    // quads see each other: RT and TR), which have no tables yet but are light-traced.
+    ASSERT_EQ(from_tables.size(), 8u);
+    ASSERT_EQ(from_scene.size(), 16u);
+    const std::vector<CoveredChain> one_bounce(from_scene.begin(), from_scene.begin() + 8);
+    EXPECT_EQ(from_tables, one_bounce);
+    for (std::size_t k = 8; k < 16; ++k) {
+        EXPECT_EQ(from_scene[k].chain, k < 12 ? scene::Chain::RT : scene::Chain::TR) << k;
+        EXPECT_EQ(from_scene[k].objects, (std::vector<std::uint32_t>{0, 2})) << k;
+        EXPECT_EQ(from_scene[k].light, (k / 2) % 2) << k;
+        EXPECT_EQ(from_scene[k].receiver, k % 2) << k;
+    }
+    EXPECT_EQ(computed->skipped.size(), 2u);  // RT, TR: not computed yet
 }
 
 }  // namespace

@@ -6,5 +6,6 @@ caustics_add_unit_test(unit_bounds_tests
   pair_candidates_test.cpp
   pair_geometry_test.cpp
   table_compute_test.cpp
-  table_key_pin_test.cpp)
+  table_key_pin_test.cpp
+  two_bounce_plan_test.cpp)
 target_link_libraries(unit_bounds_tests PRIVATE caustics_test_support)
