@@ -7,7 +7,10 @@
 #include <atomic>
 #include <bit>
 #include <cmath>
+#include <limits>
 #include <utility>
+
+#include <glm/geometric.hpp>
 
 #include "common/bounds/pair_bvh.h"
 #include "common/bounds/pair_geometry.h"
@@ -127,7 +130,18 @@ std::vector<TrianglePair> candidate_pairs(scene::Chain chain,
         second_hi[j] = t2.corners.hi;
         t2.receiver_side = facing_range(t2.corners, s.receiver_corners);
         t2.normal = cone_of(t2.corners.n, 1.0);
-        const bool receiver_ok = !s.rule2.reflect || t2.receiver_side.hi > 0.0;
+        bool receiver_ok = !s.rule2.reflect || t2.receiver_side.hi > 0.0;
+        if (!options.receiver_two_sided) {
+            // Arriving from the front: N . d2 < 0 with d2 ~ x3 - x2 and N . (x3 - o) = 0,
+            // i.e. N . (x2 - o) > 0 for some x2 (linear: a corner of the enlarged t2).
+            const Vec3 rn = receiver.scaled_normal();
+            double front = -std::numeric_limits<double>::infinity(), size = 0.0;
+            for (const Vec3& p : t2.corners.p) {
+                front = std::max(front, glm::dot(rn, p - receiver.origin));
+                size = std::max({size, max_abs(p), max_abs(receiver.origin)});
+            }
+            receiver_ok = receiver_ok && front > -1e-12 * max_abs(rn) * size;
+        }
         second_ok[j] = !degenerate(second_side[j]) && receiver_ok;
         if (second_ok[j])
             receiver_cones(s, t2.corners, 0.0, 0.0, 1.0, s.receiver_depth, t2.receiver);

@@ -9,8 +9,8 @@
 // previous vertex on the front side of the interpolated shading normal n (then the next
 // one is too); T needs the previous and the next vertex on opposite sides of n, entering
 // (previous vertex on n's side, eta = 1 / ior) or leaving (eta = ior); any ior > 0 per
-// triangle. Geometric-normal consistency, receiver facing side and visibility are NOT
-// used (a solver may add them). Self pairs (the same triangle at both vertices: equal
+// triangle. Geometric-normal consistency and visibility are NOT used (a solver may add
+// them); the receiver's facing side only with PairOptions::receiver_two_sided = false. Self pairs (the same triangle at both vertices: equal
 // p0, e1, e2) are skipped: x2 - x1 then lies in one plane, a measure-zero set of paths
 // (§4.5, §7 #8). Degenerate triangles (zero area: no flux) and triangles with a
 // non-finite corner or normal are skipped. Every triangle is enlarged by a relative 1e-6
@@ -23,7 +23,8 @@
 //                side somewhere on t1; T at t1: the refracted direction exists somewhere
 //                (not total internal reflection everywhere); R at t2: some receiver
 //                point can be in front of t2 (Bernstein bounds of the quadratic
-//                n(u, v) . (q - x(u, v)) over the triangle, q over the receiver quad)
+//                n(u, v) . (q - x(u, v)) over the triangle, q over the receiver quad);
+//                one-sided receiver: some point of t2 in front of the receiver plane
 //   direction    BVH over vertex-2 triangles: the line x1 + tau d1, tau > 0, can meet
 //                t2's box, with d1 the interval box (outward rounded, plain interval
 //                sqrt) of the outgoing unit direction over 4^direction_depth pieces of t1
@@ -85,6 +86,9 @@ struct PairOptions {
     int receiver_depth = 3;       // receiver split up to 4^depth for the half-vector test
     int domain_depth = 2;         // 0: no domain stage (domain = half_vector)
     int second_domain_depth = 1;  // then t2 split into up to 4^depth pieces (0: not split)
+    // false: the receiver is one-sided (light must arrive from the side of edge_u x
+    // edge_v), so a t2 wholly behind the receiver plane is dropped at `facing`.
+    bool receiver_two_sided = true;
     // Called with (t1 done, total) from worker threads (concurrently; thread-safe).
     std::function<void(std::size_t done, std::size_t total)> on_progress;
 };

@@ -90,7 +90,8 @@ ChainCheck check_chain(const PairScene& s, const std::vector<PhotonPath>& paths,
     std::set<TrianglePair> seen;
     for (const PhotonPath& p : paths) {
         if (p.end != testing::PhotonEnd::receiver || p.events != 2 ||
-            p.vertex[0].reflection != r1 || p.vertex[1].reflection != r2)
+            p.vertex[0].reflection != r1 || p.vertex[1].reflection != r2 ||
+            (!options.receiver_two_sided && !p.receiver_front))
             continue;
         ++out.photons_on_chain;
         const std::int64_t i = first_of[p.vertex[0].triangle],
@@ -162,6 +163,28 @@ TEST(PairCandidatesOracle, Bunny200GlassTT) {
 }
 TEST(PairCandidatesOracle, StdsphereGlassTT) {
     check_glass("stdsphere.obj", Vec3(0.0, 1.3, 0.0), 1.5, Vec3(0.3, 5.0, -0.4), 200, 16);
+}
+
+// A one-sided receiver (PairOptions::receiver_two_sided = false): the wall x = 0 below
+// ball80 (y in [-3, 0.5], facing -x) sees the light that leaves the ball's two halves from
+// both sides; t2 wholly on its back side (x > 0) are dropped, every front-side pair stays.
+TEST(PairCandidatesOracle, OneSidedReceiver) {
+    const PairScene s = make_scene(
+        "ball80 over a one-sided wall",
+        {{load_mesh("ball80.obj", Vec3(0.0, 1.5, 0.0)), PhotonMaterial::dielectric, 1.5}},
+        Vec3(0.1, 5.0, 0.1),
+        geometry::Receiver{Vec3(0.0, -3.0, -3.0), Vec3(0.0, 0.0, 6.0), Vec3(0.0, 3.5, 0.0)});
+    const auto paths = trace_photons(s, k_photons, 18);
+    const ChainCheck both = check_chain(s, paths, Chain::TT);
+    bounds::PairOptions front_only;
+    front_only.receiver_two_sided = false;
+    const ChainCheck front = check_chain(s, paths, Chain::TT, front_only);
+    EXPECT_EQ(both.missing, 0u);
+    EXPECT_EQ(front.missing, 0u);
+    EXPECT_GE(front.distinct_pairs, 10u);
+    EXPECT_GT(both.distinct_pairs, front.distinct_pairs);  // some arrive from below
+    EXPECT_LT(front.counts.facing, both.counts.facing);
+    EXPECT_LT(front.candidates.size(), both.candidates.size());
 }
 
 // Two facing mirrors (x = -1 facing +x, x = +1 facing -x), light between them above.
