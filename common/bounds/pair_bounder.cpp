@@ -97,6 +97,10 @@ bool coplanar(const SpecularTriangle& t1, const SpecularTriangle& t2) {
     return true;
 }
 
+bool covers_grid(const SplatLeaf& l, int res) {
+    return l.i0 == 0 && l.j0 == 0 && l.i1 == res - 1 && l.j1 == res - 1;
+}
+
 // Levels of extra subdivision of a terminal box on which a pending test fails (the
 // enclosure of a large discarded box is often too loose to pass).
 constexpr int k_refine_levels = 2;
@@ -105,7 +109,8 @@ constexpr int k_refine_levels = 2;
 // one) with Jacobian enclosure j; where the outermost test still alive fails, the box is
 // split and its pieces checked instead, up to `levels` times.
 void check_pending(const PairSetup& setup, const Box& box, const math::Taylor1 j[2][2],
-                   const Node& node, std::vector<Candidate>* candidates, int levels) {
+                   bool whole_box, const Node& node, std::vector<Candidate>* candidates,
+                   int levels) {
     const bool meets_triangle = box.u0 + box.v0 <= 1.0;
     bool outermost_fails = false, first_alive = true;
     bool fail_rect[k_max_pending] = {}, fail_conv[k_max_pending] = {};
@@ -113,9 +118,10 @@ void check_pending(const PairSetup& setup, const Box& box, const math::Taylor1 j
         const Candidate& c = (*candidates)[static_cast<std::size_t>(node.pending[k])];
         if (c.failed())
             continue;
-        fail_rect[k] = !c.failed_rectangle && !pair_detail::passes_rectangle(c.test, j);
+        fail_rect[k] = !c.failed_rectangle &&
+                       (!whole_box || !pair_detail::passes_rectangle(c.test, j));
         fail_conv[k] = meets_triangle && !c.failed_convex &&
-                       !pair_detail::passes_convex(c.test, j);
+                       (!whole_box || !pair_detail::passes_convex(c.test, j));
         if (first_alive)
             outermost_fails = fail_rect[k] || fail_conv[k];
         first_alive = false;
@@ -125,8 +131,8 @@ void check_pending(const PairSetup& setup, const Box& box, const math::Taylor1 j
         for (int q = 0; q < 4; ++q) {
             const Box piece{box.u0 + (q & 1 ? hu : 0.0), box.v0 + (q & 2 ? hv : 0.0), hu, hv};
             math::Taylor1 jp[2][2];
-            pair_detail::jacobian_on_box(setup, piece, jp);
-            check_pending(setup, piece, jp, node, candidates, levels - 1);
+            const bool whole = pair_detail::jacobian_on_box(setup, piece, jp);
+            check_pending(setup, piece, jp, whole, node, candidates, levels - 1);
         }
         return;
     }
@@ -137,7 +143,10 @@ void check_pending(const PairSetup& setup, const Box& box, const math::Taylor1 j
     }
 }
 
-void run_pass(const PairSetup& setup, int res, const BoundParams& params,
+// Runs one pass (orientation of the T vertices), appending its leaves. Returns true when
+// a leaf without a finite bound covers the whole grid: every cell's sum is then
+// k_unbounded whatever the other leaves, so the pair's work stops there.
+bool run_pass(const PairSetup& setup, int res, const BoundParams& params,
               const PairConstants& pc, bool certify, long* next_group,
               std::vector<SplatLeaf>* leaves, PairStats* st) {
     std::deque<Node> queue{Node{}};
@@ -185,7 +194,8 @@ void run_pass(const PairSetup& setup, int res, const BoundParams& params,
             continue;
         }
         // A terminal box: every pending test of its ancestors must hold on it.
-        check_pending(setup, node.box, v.jacobian, node, &candidates, k_refine_levels);
+        check_pending(setup, node.box, v.jacobian, v.jacobian_whole_box, node, &candidates,
+                      k_refine_levels);
         if (v.action == BoxAction::discard) {
             ++st->discarded;
             continue;
@@ -206,6 +216,11 @@ void run_pass(const PairSetup& setup, int res, const BoundParams& params,
             continue;
         ++st->leaves;
         st->unresolved_leaves += v.flags.position_unresolved;
+        if (pl.leaf.value >= k_unbounded && covers_grid(pl.leaf, res)) {
+            ++st->unbounded_leaves;
+            st->nodes += nodes;
+            return true;
+        }
         pending_leaves.push_back(pl);
     }
     st->nodes += nodes;
@@ -232,6 +247,7 @@ void run_pass(const PairSetup& setup, int res, const BoundParams& params,
     }
     for (char u : used)
         st->certified_groups += u;
+    return false;
 }
 
 }  // namespace
@@ -247,6 +263,7 @@ PairStats& PairStats::operator+=(const PairStats& o) {
     certified_groups += o.certified_groups;
     uncertified_leaves += o.uncertified_leaves;
     node_cap_hits += o.node_cap_hits;
+    saturated += o.saturated;
     max_depth = std::max(max_depth, o.max_depth);
     return *this;
 }
@@ -290,7 +307,15 @@ std::vector<CellBound> bound_impl(const PairJob& job, const Vec3& light,
         for (const VertexPass& p2 : passes_of(refract2, job.ior2)) {
             setup.v1 = p1;
             setup.v2 = p2;
-            run_pass(setup, res, params, pc, !max_only, &next_group, &leaves, st);
+            if (run_pass(setup, res, params, pc, !max_only, &next_group, &leaves, st)) {
+                ++st->saturated;
+                std::vector<CellBound> all;
+                all.reserve(static_cast<std::size_t>(res) * static_cast<std::size_t>(res));
+                for (int j = 0; j < res; ++j)
+                    for (int i = 0; i < res; ++i)
+                        all.push_back(CellBound{i, j, k_unbounded});
+                return all;
+            }
         }
     if (max_only)
         for (SplatLeaf& l : leaves)

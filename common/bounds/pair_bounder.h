@@ -42,6 +42,7 @@ struct PairStats {
     long certified_groups = 0;      // sub-domains certified injective
     long uncertified_leaves = 0;    // leaves outside any certified sub-domain
     long node_cap_hits = 0;         // passes stopped by max_nodes_per_triangle
+    long saturated = 0;             // pairs stopped early: an unbounded leaf covers the grid
     int max_depth = 0;
 
     PairStats& operator+=(const PairStats& o);

@@ -18,6 +18,10 @@ bool finite(const Interval& a) {
 double round_up(double v) { return math::next_up(math::next_up(v)); }
 double round_down(double v) { return math::next_down(math::next_down(v)); }
 
+// Box side below which a box with an unbounded (u2, v2) model is not split for
+// efficiency reasons (see `stuck` below).
+constexpr double k_stuck_box_size = 1.0 / 64.0;
+
 double clipped_length(const Interval& r) {
     return std::max(0.0, std::min(1.0, r.upper()) - std::max(0.0, r.lower()));
 }
@@ -131,13 +135,14 @@ PairValues<D> evaluate_box(const PairSetup& setup, const Box& box, Interval* u, 
 
 }  // namespace
 
-void jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]) {
+bool jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]) {
     Interval u, v;
     const PairValues<D> f = evaluate_box(setup, box, &u, &v);
     out[0][0] = f.u3.du;
     out[0][1] = f.u3.dv;
     out[1][0] = f.v3.du;
     out[1][1] = f.v3.dv;
+    return !f.clamped;
 }
 
 PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
@@ -152,6 +157,7 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
     for (int r = 0; r < 2; ++r)
         for (int k = 0; k < 2; ++k)
             out.jacobian[r][k] = j[r][k];
+    out.jacobian_whole_box = !f.clamped;
     if (box.u0 + box.v0 > 1.0)
         return out;  // beyond u1 + v1 = 1
     const bool can_split = box.du > params.min_box;
@@ -192,12 +198,19 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
     // ---- irradiance: det J = u3_u v3_v - u3_v v3_u ----
     const Interval det = math::range(j[0][0] * j[1][1] - j[0][1] * j[1][0]);
     const bool det_definite = finite(det) && (det.lower() > 0.0 || det.upper() < 0.0);
-    if (out.flags.sign_ambiguous || overshoot_second || overshoot_receiver ||
-        overshoot_first || !resolved) {
+    // A small box whose (u2, v2) model is unbounded (d1 nearly parallel to T2's plane
+    // somewhere in it) had (u2, v2) clamped to T2: its position bound is conservative but
+    // wide and its derivatives stay unbounded at any depth, so it is not split for the
+    // overshoot or the irradiance ratio (both splits are for efficiency only; the sign
+    // and resolution splits stay). Measured on slab.obj candidates: without this, such
+    // regions took up to 2.3 s per pair at depth 14.
+    const bool stuck = f.clamped && box.du <= k_stuck_box_size;
+    const bool overshoot = !stuck && (overshoot_second || overshoot_receiver);
+    if (out.flags.sign_ambiguous || overshoot || overshoot_first || !resolved) {
         if (can_split) {
             out.action = BoxAction::split;
             // Certify before splitting, so the box's leaves share one sub-domain.
-            out.certified = try_certify && det_definite && certified_alone(j);
+            out.certified = try_certify && !f.clamped && det_definite && certified_alone(j);
             return out;
         }
         if (!resolved)
@@ -220,12 +233,12 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
             out.value_min = k / (r3_max * det_max);  // drives alpha only
             if (!std::isfinite(out.value_min) || out.value_min < 0.0)
                 out.value_min = 0.0;
-            out.certified = try_certify && certified_alone(j);
+            out.certified = try_certify && !f.clamped && certified_alone(j);
         }
     }
     const double area = clipped_length(out.u3) * clipped_length(out.v3);
     const double ratio = out.value / std::max(out.value_min, params.min_irradiance_floor);
-    out.action = (ratio > params.alpha && area > params.sigma && can_split)
+    out.action = (ratio > params.alpha && area > params.sigma && can_split && !stuck)
                      ? BoxAction::split
                      : BoxAction::leaf;
     return out;

@@ -32,8 +32,10 @@ struct PairBoxVerdict {
     double value = 0.0;      // leaf: upper bound of E (unit intensity) or k_unbounded
     double value_min = 0.0;  // lower bound of E where admissible (drives alpha)
     bool certified = false;  // map injective on the box (Gale-Nikaido)
-    // Enclosure of d(u3, v3) / d(u1, v1) on the box (every box, discarded ones too).
+    // Enclosure of d(u3, v3) / d(u1, v1) on the whole box (every box, discarded ones
+    // too), valid only if jacobian_whole_box (else it covers admissible points only).
     math::Taylor1 jacobian[2][2];
+    bool jacobian_whole_box = true;
 };
 
 // Injectivity certificates of the map F = (u3, v3) on a region of (u1, v1), from a
@@ -63,8 +65,9 @@ bool passes_rectangle(const InjectivityTest& test, const math::Taylor1 j[2][2]);
 // True if the convex-set condition holds on the whole box whose Jacobian enclosure is j.
 bool passes_convex(const InjectivityTest& test, const math::Taylor1 j[2][2]);
 
-// The enclosure of d(u3, v3) / d(u1, v1) on `box` alone (certificate refinement).
-void jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]);
+// The enclosure of d(u3, v3) / d(u1, v1) on `box` alone (certificate refinement);
+// false when it does not cover the whole box (PairValues::clamped).
+bool jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]);
 
 // Decides what to do with `box` in the pass described by `setup`. `try_certify`: test
 // injectivity of the box on its own (skipped when an ancestor is certified).

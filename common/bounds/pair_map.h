@@ -8,7 +8,10 @@
 #pragma once
 
 #include "common/bounds/chain_polynomials.h"
+#include <algorithm>
+
 #include "common/geometry/receiver.h"
+#include "common/math/taylor1.h"
 #include "common/solve/solve_math.h"
 
 namespace caustics::bounds::pair_detail {
@@ -46,7 +49,30 @@ struct PairValues {
     S u3{}, v3{};
     S sign[k_max_signs]{};
     int sign_count = 0;
+    // True when clamp_to_second replaced an unbounded (u2, v2) model (box models only):
+    // every value is then an enclosure over the box's ADMISSIBLE points only (no
+    // injectivity certificate from this evaluation).
+    bool clamped = false;
 };
+
+// (u2, v2) of an admissible point lie in T2, within this barycentric slack.
+inline constexpr double k_second_slack = 1e-9;
+
+// Points: unchanged (the solver-style evaluation of a point).
+inline void clamp_to_second(double&, bool*) {}
+inline void clamp_to_second(solve::detail::Dual<double>&, bool*) {}
+// Box models: where the model of u2 (or v2) is unbounded (d1 nearly parallel to T2's
+// plane somewhere in the box), the value is replaced by the constant model of
+// [-slack, 1 + slack], which holds every admissible value; the derivatives are kept
+// (unbounded; see `clamped`). Bounded models are left alone.
+inline void clamp_to_second(solve::detail::Dual<math::Taylor1>& x, bool* clamped) {
+    const math::Interval r = math::range(x.v);
+    if (r.is_empty() || (std::isfinite(r.lower()) && std::isfinite(r.upper())))
+        return;
+    *clamped = true;
+    const double lo = -k_second_slack, hi = 1.0 + k_second_slack, c = 0.5;
+    x.v = math::Taylor1{c, 0.0, 0.0, math::next_up(std::max(hi - c, c - lo)), false};
+}
 
 template <class S>
 V3<S> minus(const V3<S>& a, const Vec3& c) {
@@ -121,6 +147,8 @@ PairValues<S> evaluate_pair(const PairSetup& p, const S& u, const S& v) {
     const S k2 = dot(a, t2.e1);
     out.u2 = dot(a, q) / k2;
     out.v2 = dot(cross_c(q, t2.e1), d1) / k2;
+    clamp_to_second(out.u2, &out.clamped);
+    clamp_to_second(out.v2, &out.clamped);
     out.w2 = 1.0 - (out.u2 + out.v2);
     out.sign[out.sign_count++] = -(triple_c(q, t2.e1, t2.e2) * triple_c(d1, t2.e1, t2.e2));
     const V3<S> x2 = affine(t2.p0, t2.e1, t2.e2, out.u2, out.v2);

@@ -65,3 +65,11 @@ target_link_libraries(caustics-pair-bench PRIVATE caustics_common caustics_warni
 add_test(NAME pair_bench_smoke
   COMMAND caustics-pair-bench ${CAUSTICS_TEST_MESHES_DIR}/slab.obj --reps 1)
 set_tests_properties(pair_bench_smoke PROPERTIES LABELS "bench;smoke")
+
+# CPU time of bound_pair (two-bounce bounds) per candidate pair of a glass mesh in the
+# Slab set-up (docs/PERFORMANCE.md "Two-bounce bounds"). Smoke test: a few pairs.
+add_executable(caustics-pair-bound-bench pair_bound_bench.cpp)
+target_link_libraries(caustics-pair-bound-bench PRIVATE caustics_common caustics_warnings)
+add_test(NAME pair_bound_bench_smoke
+  COMMAND caustics-pair-bound-bench ${CAUSTICS_TEST_MESHES_DIR}/slab.obj --pairs 20)
+set_tests_properties(pair_bound_bench_smoke PROPERTIES LABELS "bench;smoke")
