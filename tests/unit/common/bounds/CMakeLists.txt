@@ -7,6 +7,7 @@ caustics_add_unit_test(unit_bounds_tests
   pair_check.cpp
   pair_conservativeness_test.cpp
   pair_geometry_test.cpp
+  pair_hard_cases_test.cpp
   pair_random_test.cpp
   table_compute_test.cpp
   table_key_pin_test.cpp)
