@@ -186,6 +186,26 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
     out.v3 = math::range(f.v3.v);
     if (out.u3.is_empty() || out.v3.is_empty())
         return out;
+    // Where k3 may vanish (d2 parallel to the receiver somewhere), the reciprocal
+    // k3 / num of a one-signed numerator still bounds the coordinate (as single bounce,
+    // ALGORITHM-precompute §5.5): entirely < 1 means u3 < 0 or u3 > 1 (off the receiver);
+    // one-signed means u3 = 1 / (k3 / num) is bounded.
+    for (int k = 0; k < 2; ++k) {
+        Interval& coord = k == 0 ? out.u3 : out.v3;
+        if (finite(coord))
+            continue;
+        const Taylor1& num = k == 0 ? f.u3_num.v : f.v3_num.v;
+        const Interval num_range = math::range(num);
+        if (!finite(num_range) || !(num_range.lower() > 0.0 || num_range.upper() < 0.0))
+            continue;
+        const Interval inv = math::range(f.k3.v / num);
+        if (!finite(inv))
+            continue;
+        if (inv.upper() < 1.0)
+            return out;  // off the receiver wherever the plane is hit
+        if (inv.lower() > 0.0 || inv.upper() < 0.0)
+            coord = Interval(1.0) / inv;
+    }
     const bool resolved = finite(out.u3) && finite(out.v3);
     if (resolved && (out.u3.upper() < 0.0 || out.u3.lower() > 1.0 || out.v3.upper() < 0.0 ||
                      out.v3.lower() > 1.0))

@@ -47,6 +47,7 @@ template <class S>
 struct PairValues {
     S u2{}, v2{}, w2{};  // w2 = 1 - u2 - v2
     S u3{}, v3{};
+    S u3_num{}, v3_num{}, k3{};  // u3 = u3_num / k3, v3 = v3_num / k3
     S sign[k_max_signs]{};
     int sign_count = 0;
     // True when clamp_to_second replaced an unbounded (u2, v2) model (box models only):
@@ -159,9 +160,11 @@ PairValues<S> evaluate_pair(const PairSetup& p, const S& u, const S& v) {
     const geometry::Receiver& rc = p.receiver;
     const V3<S> w = minus(x2, rc.origin);
     const V3<S> b = cross_c(d2, rc.edge_v);
-    const S k3 = dot(b, rc.edge_u);
-    out.u3 = dot(b, w) / k3;
-    out.v3 = dot(cross_c(w, rc.edge_u), d2) / k3;
+    out.k3 = dot(b, rc.edge_u);
+    out.u3_num = dot(b, w);
+    out.v3_num = dot(cross_c(w, rc.edge_u), d2);
+    out.u3 = out.u3_num / out.k3;
+    out.v3 = out.v3_num / out.k3;
     const S d2_gr = triple_c(d2, rc.edge_u, rc.edge_v);
     out.sign[out.sign_count++] = -(triple_c(w, rc.edge_u, rc.edge_v) * d2_gr);
     if (p.receiver_one_sided)

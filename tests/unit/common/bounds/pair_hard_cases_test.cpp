@@ -11,6 +11,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
@@ -177,6 +179,104 @@ TEST(PairHardCases, CausticFoldIsUnboundedAndCovered) {
     EXPECT_FALSE(s.bad);
     EXPECT_GT(s.unbounded, 0u) << "det J = 0 inside T1: some cells can have no finite bound";
     EXPECT_GT(o.on_unbounded, 0u) << "some traced paths should land on the fold's cells";
+}
+
+// Every admissible preimage (u1, v1) of the receiver point (u3, v3): Newton on the
+// oracle's extended map (central-difference Jacobian) from a grid of seeds, deduplicated.
+std::vector<Vec2> preimages(const ct::TwoVertexSetup& s, double u3, double v3) {
+    std::vector<Vec2> out;
+    const int n = 24;
+    for (int a = 0; a < n; ++a)
+        for (int b = 0; a + b < n; ++b) {
+            double u = (a + 0.3) / n, v = (b + 0.3) / n;
+            for (int it = 0; it < 40; ++it) {
+                const auto h = ct::extend_two_vertex(s, u, v);
+                if (!h)
+                    break;
+                const double fu = h->u3 - u3, fv = h->v3 - v3;
+                if (std::fabs(fu) + std::fabs(fv) < 1e-12)
+                    break;
+                const double e = 1e-7;
+                const auto hu = ct::extend_two_vertex(s, u + e, v);
+                const auto hv = ct::extend_two_vertex(s, u, v + e);
+                if (!hu || !hv)
+                    break;
+                const double j00 = (hu->u3 - h->u3) / e, j01 = (hv->u3 - h->u3) / e;
+                const double j10 = (hu->v3 - h->v3) / e, j11 = (hv->v3 - h->v3) / e;
+                const double det = j00 * j11 - j01 * j10;
+                if (!(std::fabs(det) > 0.0))
+                    break;
+                u -= (j11 * fu - j01 * fv) / det;
+                v -= (-j10 * fu + j00 * fv) / det;
+            }
+            const auto p = ct::trace_two_vertex(s, u, v);
+            if (!p || std::fabs(p->u3 - u3) + std::fabs(p->v3 - v3) > 1e-9)
+                continue;
+            bool seen = false;
+            for (const Vec2& q : out)
+                seen = seen || std::fabs(q.x - u) + std::fabs(q.y - v) < 1e-7;
+            if (!seen)
+                out.push_back(Vec2(u, v));
+        }
+    return out;
+}
+
+// Inside the fold's caustic a receiver point has two paths of the same pair: its cell
+// needs an entry, and the bound must hold their SUM. (On this pair the bounder currently
+// leaves every cell unbounded, so the sum is checked against k_unbounded only; a finite
+// two-path case is a known gap of the tests, docs/BOUNDS.md.)
+TEST(PairHardCases, FoldTwoPathPointsAreCovered) {
+    const ct::SpecularTriangle t1 =
+        flat(Vec3(-3, 5, -3), Vec3(3, 5, -3), Vec3(0, 5, 4), Vec3(0, -1, 0));
+    ct::SpecularTriangle t2 = flat(Vec3(0, 0, -1), Vec3(0, 0, 1), Vec3(1.2, 0, 0), Vec3(0, 1, 0));
+    for (int k = 0; k < 3; ++k)
+        if (t2.p[static_cast<std::size_t>(k)].x > 1.0)
+            t2.n[static_cast<std::size_t>(k)] = glm::normalize(Vec3(-2, 1, 0));
+    const geometry::Receiver plane{Vec3(-1, 0.3, 2), Vec3(0, 0, -4), Vec3(3, 0, 0)};
+    const PairItem it = item("fold", scene::Chain::RR, t1, t2, Vec3(0.0, -25, 0.0), plane);
+    const int res = 64;
+    std::unordered_map<long, double> cells;
+    for (const CellBound& c : bound_pair(it.job, it.setup.light, plane, res, cheap(), nullptr))
+        cells[static_cast<long>(c.j) * res + c.i] = c.bound;
+    std::mt19937_64 rng(78);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    int doubles = 0, finite_doubles = 0, violations = 0;
+    for (int k = 0; k < 4000 && doubles < 60; ++k) {
+        double u = uni(rng), v = uni(rng);
+        if (u + v > 1.0) {
+            u = 1.0 - u;
+            v = 1.0 - v;
+        }
+        const auto h = ct::trace_two_vertex(it.setup, u, v);
+        if (!h || !h->on_receiver)
+            continue;
+        const auto roots = preimages(it.setup, h->u3, h->v3);
+        if (roots.size() < 2)
+            continue;
+        ++doubles;
+        double sum = 0.0, err = 0.0;
+        bool reliable = true;
+        for (const Vec2& r : roots) {
+            const auto e = ct::two_vertex_irradiance_fd(it.setup, r.x, r.y);
+            reliable = reliable && e.reliable;
+            sum += e.value;
+            err += e.error;
+        }
+        const geometry::CellIndex cell = geometry::cell_of(Vec2(h->u3, h->v3), res);
+        const auto found = cells.find(static_cast<long>(cell.j) * res + cell.i);
+        ASSERT_NE(found, cells.end()) << "a two-path point's cell has no entry";
+        if (!reliable)
+            continue;
+        finite_doubles += found->second < k_unbounded;
+        if (sum - err > found->second) {
+            ++violations;
+            ADD_FAILURE() << "cell (" << cell.i << ", " << cell.j << "): " << roots.size()
+                          << " paths, sum E = " << sum << " > bound " << found->second;
+        }
+    }
+    std::printf("[pairs] fold: %d receiver points with >= 2 paths, %d on finite bounds, %d "
+                "violations\n", doubles, finite_doubles, violations);
+    EXPECT_GE(doubles, 20) << "the fold should give receiver points with two paths";
 }
 
 TEST(PairHardCases, PairsWithoutPathsAreEmpty) {
