@@ -35,7 +35,7 @@ struct Candidate {
 struct Node {
     Box box;
     int depth = 0;
-    long group = -1;  // group of an ancestor certified on its own box, or -1
+    long group = -1;                  // group of an ancestor certified on its own box, or -1
     int pending[k_max_pending] = {};  // candidate ids, outermost first
     int pending_count = 0;
 };
@@ -118,8 +118,8 @@ void check_pending(const PairSetup& setup, const Box& box, const math::Taylor1 j
         const Candidate& c = (*candidates)[static_cast<std::size_t>(node.pending[k])];
         if (c.failed())
             continue;
-        fail_rect[k] = !c.failed_rectangle &&
-                       (!whole_box || !pair_detail::passes_rectangle(c.test, j));
+        fail_rect[k] =
+            !c.failed_rectangle && (!whole_box || !pair_detail::passes_rectangle(c.test, j));
         fail_conv[k] = meets_triangle && !c.failed_convex &&
                        (!whole_box || !pair_detail::passes_convex(c.test, j));
         if (first_alive)
@@ -272,8 +272,7 @@ namespace {
 
 std::vector<CellBound> bound_impl(const PairJob& job, const Vec3& light,
                                   const geometry::Receiver& receiver, int res,
-                                  const BoundParams& params, bool max_only,
-                                  PairStats* stats) {
+                                  const BoundParams& params, bool max_only, PairStats* stats) {
     CAUSTICS_CHECK(res >= 1);
     PairStats local;
     PairStats* st = stats ? stats : &local;

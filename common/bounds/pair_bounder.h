@@ -32,17 +32,17 @@ struct PairJob {
 
 // What one pair's quadtree did (summed into --stats).
 struct PairStats {
-    long pairs = 0;                 // pairs bounded
-    long skipped = 0;               // pairs skipped outright (degenerate, coplanar, h = 0)
-    long nodes = 0;                 // boxes analysed (all passes)
-    long leaves = 0;                // boxes splatted
-    long discarded = 0;             // boxes with no admissible point on the receiver
-    long unbounded_leaves = 0;      // leaves with no finite irradiance bound
-    long unresolved_leaves = 0;     // leaves whose position bound is the whole receiver
-    long certified_groups = 0;      // sub-domains certified injective
-    long uncertified_leaves = 0;    // leaves outside any certified sub-domain
-    long node_cap_hits = 0;         // passes stopped by max_nodes_per_triangle
-    long saturated = 0;             // pairs stopped early: an unbounded leaf covers the grid
+    long pairs = 0;               // pairs bounded
+    long skipped = 0;             // pairs skipped outright (degenerate, coplanar, h = 0)
+    long nodes = 0;               // boxes analysed (all passes)
+    long leaves = 0;              // boxes splatted
+    long discarded = 0;           // boxes with no admissible point on the receiver
+    long unbounded_leaves = 0;    // leaves with no finite irradiance bound
+    long unresolved_leaves = 0;   // leaves whose position bound is the whole receiver
+    long certified_groups = 0;    // sub-domains certified injective
+    long uncertified_leaves = 0;  // leaves outside any certified sub-domain
+    long node_cap_hits = 0;       // passes stopped by max_nodes_per_triangle
+    long saturated = 0;           // pairs stopped early: an unbounded leaf covers the grid
     int max_depth = 0;
 
     PairStats& operator+=(const PairStats& o);

@@ -49,8 +49,8 @@ InjectivityTest injectivity_test_of(const math::Taylor1 j[2][2]) {
     for (int r = 0; r < 2; ++r)
         for (int k = 0; k < 2; ++k)
             t.m[r][k] = j[r][k].c;
-    const Interval det_m = Interval(t.m[0][0]) * Interval(t.m[1][1]) -
-                           Interval(t.m[1][0]) * Interval(t.m[0][1]);
+    const Interval det_m =
+        Interval(t.m[0][0]) * Interval(t.m[1][1]) - Interval(t.m[1][0]) * Interval(t.m[0][1]);
     t.det_sign = det_m.lower() > 0.0 ? 1 : (det_m.upper() < 0.0 ? -1 : 0);
     return t;
 }
@@ -129,7 +129,8 @@ PairValues<D> evaluate_box(const PairSetup& setup, const Box& box, Interval* u, 
     *u = Interval(math::next_down(box.u0), math::next_up(box.u0 + box.du));
     *v = Interval(math::next_down(box.v0), math::next_up(box.v0 + box.dv));
     const Taylor1 one = math::taylor_constant(1.0), zero = math::taylor_constant(0.0);
-    return evaluate_pair(setup, D{math::taylor_variable(u->lower(), u->upper(), true), one, zero},
+    return evaluate_pair(setup,
+                         D{math::taylor_variable(u->lower(), u->upper(), true), one, zero},
                          D{math::taylor_variable(v->lower(), v->upper(), false), zero, one});
 }
 
@@ -145,9 +146,8 @@ bool jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2
     return !f.clamped;
 }
 
-PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
-                                const PairConstants& pc, const BoundParams& params,
-                                bool try_certify) {
+PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box, const PairConstants& pc,
+                                const BoundParams& params, bool try_certify) {
     PairBoxVerdict out;
     Interval u, v;
     const PairValues<D> f = evaluate_box(setup, box, &u, &v);
@@ -178,9 +178,8 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
         v2.upper() < -k_inside_slack || w2.upper() < -k_inside_slack)
         return out;
     const double tau = params.tolerance;
-    const bool overshoot_second =
-        !finite(u2) || !finite(v2) || u2.lower() < -tau || v2.lower() < -tau ||
-        w2.lower() < -tau;
+    const bool overshoot_second = !finite(u2) || !finite(v2) || u2.lower() < -tau ||
+                                  v2.lower() < -tau || w2.lower() < -tau;
     // ---- receiver position ----
     out.u3 = math::range(f.u3.v);
     out.v3 = math::range(f.v3.v);

@@ -7,8 +7,8 @@
 // encloses the exact value (outward rounding); no square root is approximated.
 #pragma once
 
-#include "common/bounds/chain_polynomials.h"
 #include <algorithm>
+#include "common/bounds/chain_polynomials.h"
 
 #include "common/geometry/receiver.h"
 #include "common/math/taylor1.h"

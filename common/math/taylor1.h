@@ -139,12 +139,15 @@ inline Taylor1 reciprocal(const Taylor1& x) {
         return Taylor1{0.0, 0.0, 0.0, taylor_detail::k_inf, false};
     const double mn = std::min(std::fabs(rg.lower()), std::fabs(rg.upper()));
     const double f = 1.0 / x.c;
-    const double f2 = taylor_detail::up(2.0 / (mn * mn * mn) * (1.0 + 8.0 * taylor_detail::k_eps));
+    const double f2 =
+        taylor_detail::up(2.0 / (mn * mn * mn) * (1.0 + 8.0 * taylor_detail::k_eps));
     return taylor_compose(x, f, -(f * f), f2);
 }
 
 inline Taylor1 operator/(const Taylor1& x, const Taylor1& y) { return x * reciprocal(y); }
-inline Taylor1 operator/(const Taylor1& x, double k) { return x * reciprocal(taylor_constant(k)); }
+inline Taylor1 operator/(const Taylor1& x, double k) {
+    return x * reciprocal(taylor_constant(k));
+}
 
 // sqrt(x) on the non-negative part of the range: empty if the range is negative; a
 // constant model [0, sqrt(hi)] if it reaches 0 (no derivative there); otherwise the

@@ -137,25 +137,29 @@ int main(int argc, char** argv) {
     const double total = thread_cpu_seconds() - t0;
     std::sort(ms.begin(), ms.end());
     auto q = [&](double f) {
-        return ms.empty() ? 0.0 : ms[static_cast<std::size_t>(f * static_cast<double>(ms.size() - 1))];
+        return ms.empty()
+                   ? 0.0
+                   : ms[static_cast<std::size_t>(f * static_cast<double>(ms.size() - 1))];
     };
     const double n = std::max<double>(1.0, static_cast<double>(pairs.size()));
-    std::printf("mesh %s chain %s: %zu triangles, %llu candidate pairs, %zu bounded (seeded "
-                "sample), res %d, min_box %g, alpha %g, sigma %g\n",
-                path.c_str(), chain_name.c_str(), tris.size(),
-                static_cast<unsigned long long>(counts.domain), pairs.size(), res,
-                params.min_box, params.alpha, params.sigma);
-    std::printf("CPU per pair: mean %.3f ms, median %.3f ms, p90 %.3f ms, p99 %.3f ms, max "
-                "%.3f ms (total %.2f s)\n",
-                1e3 * total / n, q(0.5), q(0.9), q(0.99), q(1.0), total);
-    std::printf("nodes/pair %.1f, leaves/pair %.1f, pairs with entries %zu (%ld saturated: "
-                "one unbounded leaf covers the whole grid), entries %zu (%.1f %% unbounded), "
-                "max depth %d\n",
-                static_cast<double>(stats.nodes) / n, static_cast<double>(stats.leaves) / n,
-                with_cells, stats.saturated, entries,
-                entries ? 100.0 * static_cast<double>(unbounded) / static_cast<double>(entries)
-                        : 0.0,
-                stats.max_depth);
+    std::printf(
+        "mesh %s chain %s: %zu triangles, %llu candidate pairs, %zu bounded (seeded "
+        "sample), res %d, min_box %g, alpha %g, sigma %g\n",
+        path.c_str(), chain_name.c_str(), tris.size(),
+        static_cast<unsigned long long>(counts.domain), pairs.size(), res, params.min_box,
+        params.alpha, params.sigma);
+    std::printf(
+        "CPU per pair: mean %.3f ms, median %.3f ms, p90 %.3f ms, p99 %.3f ms, max "
+        "%.3f ms (total %.2f s)\n",
+        1e3 * total / n, q(0.5), q(0.9), q(0.99), q(1.0), total);
+    std::printf(
+        "nodes/pair %.1f, leaves/pair %.1f, pairs with entries %zu (%ld saturated: "
+        "one unbounded leaf covers the whole grid), entries %zu (%.1f %% unbounded), "
+        "max depth %d\n",
+        static_cast<double>(stats.nodes) / n, static_cast<double>(stats.leaves) / n, with_cells,
+        stats.saturated, entries,
+        entries ? 100.0 * static_cast<double>(unbounded) / static_cast<double>(entries) : 0.0,
+        stats.max_depth);
     std::printf("load average %s\n", load_average().c_str());
     return 0;
 }

@@ -84,9 +84,10 @@ std::vector<PairRef> find_pairs(const PairCase& c) {
         double u, v;
         draw_uv(rng, &u, &v);
         // The first segment with the oracle's map (any T2 plane: only d1 is used).
-        const auto h = ct::extend_two_vertex(
-            with_pair(c, a[static_cast<std::size_t>(t1)], b[static_cast<std::size_t>(t1 % b.size())]),
-            u, v);
+        const auto h =
+            ct::extend_two_vertex(with_pair(c, a[static_cast<std::size_t>(t1)],
+                                            b[static_cast<std::size_t>(t1 % b.size())]),
+                                  u, v);
         if (!h)
             continue;
         double best = 1e300;
@@ -103,7 +104,8 @@ std::vector<PairRef> find_pairs(const PairCase& c) {
         if (t2 < 0)
             continue;
         const auto full = ct::trace_two_vertex(
-            with_pair(c, a[static_cast<std::size_t>(t1)], b[static_cast<std::size_t>(t2)]), u, v);
+            with_pair(c, a[static_cast<std::size_t>(t1)], b[static_cast<std::size_t>(t2)]), u,
+            v);
         if (!full || !full->on_receiver || !seen.insert({t1, t2}).second)
             continue;
         out.push_back(PairRef{t1, t2});
@@ -194,12 +196,11 @@ PairOutcome check_items(const std::string& label, const std::vector<PairItem>& i
             if (violated) {
                 ++out.violations;
                 if (printed++ < 10)
-                    ADD_FAILURE() << label << ": pair " << items[k].name << " (u1,v1)=(" << u
-                                  << "," << v << ") (u2,v2)=(" << h->u2 << "," << h->v2
-                                  << ") (u3,v3)=(" << h->u3 << "," << h->v3
-                                  << ") E=" << e.value << " +- " << e.error << " bound="
-                                  << (missing ? std::string("MISSING")
-                                              : std::to_string(it->second));
+                    ADD_FAILURE()
+                        << label << ": pair " << items[k].name << " (u1,v1)=(" << u << "," << v
+                        << ") (u2,v2)=(" << h->u2 << "," << h->v2 << ") (u3,v3)=(" << h->u3
+                        << "," << h->v3 << ") E=" << e.value << " +- " << e.error << " bound="
+                        << (missing ? std::string("MISSING") : std::to_string(it->second));
             }
         }
     }
@@ -207,18 +208,18 @@ PairOutcome check_items(const std::string& label, const std::vector<PairItem>& i
     out.p99 = quantile(ratios, 0.99);
     out.max_only_median = quantile(max_ratios, 0.5);
     out.ratios = ratios;
-    std::printf("[pairs] %-22s pairs %3zu admissible %6zu checked %6zu unreliable %5zu "
-                "missing %zu violations %zu on_unbounded %zu bound/E median %.3g p99 %.3g "
-                "(max-only median %.3g) nodes %ld leaves %ld unbounded leaves %ld "
-                "(uncertified %ld, unresolved %ld) groups %ld max depth %d skipped %ld, "
-                "%.2f ms/pair\n",
-                label.c_str(), out.pairs, out.admissible, out.checked, out.unreliable,
-                out.missing, out.violations, out.on_unbounded, out.median, out.p99,
-                out.max_only_median, out.stats.nodes, out.stats.leaves,
-                out.stats.unbounded_leaves, out.stats.uncertified_leaves,
-                out.stats.unresolved_leaves, out.stats.certified_groups, out.stats.max_depth,
-                out.stats.skipped,
-                out.pairs ? 1e3 * out.bound_seconds / static_cast<double>(out.pairs) : 0.0);
+    std::printf(
+        "[pairs] %-22s pairs %3zu admissible %6zu checked %6zu unreliable %5zu "
+        "missing %zu violations %zu on_unbounded %zu bound/E median %.3g p99 %.3g "
+        "(max-only median %.3g) nodes %ld leaves %ld unbounded leaves %ld "
+        "(uncertified %ld, unresolved %ld) groups %ld max depth %d skipped %ld, "
+        "%.2f ms/pair\n",
+        label.c_str(), out.pairs, out.admissible, out.checked, out.unreliable, out.missing,
+        out.violations, out.on_unbounded, out.median, out.p99, out.max_only_median,
+        out.stats.nodes, out.stats.leaves, out.stats.unbounded_leaves,
+        out.stats.uncertified_leaves, out.stats.unresolved_leaves, out.stats.certified_groups,
+        out.stats.max_depth, out.stats.skipped,
+        out.pairs ? 1e3 * out.bound_seconds / static_cast<double>(out.pairs) : 0.0);
     std::fflush(stdout);
     EXPECT_EQ(out.violations, 0u) << label;
     EXPECT_EQ(out.bad_values, 0u) << label << ": NaN, negative, +inf or off-grid cells";

@@ -44,8 +44,8 @@ struct PairOutcome {
     std::size_t on_unbounded = 0, bad_values = 0, unreliable = 0;
     double median = 0.0, p99 = 0.0;
     double max_only_median = 0.0;  // the same with bound_pair_max_only (one path per pair)
-    std::vector<double> ratios;  // bound / E of the checks on finite bounds
-    double bound_seconds = 0.0;  // CPU time of bound_pair summed over the pairs
+    std::vector<double> ratios;    // bound / E of the checks on finite bounds
+    double bound_seconds = 0.0;    // CPU time of bound_pair summed over the pairs
     PairStats stats;
 };
 

@@ -29,9 +29,8 @@ BoundParams cheap() {
     return p;
 }
 
-ct::TwoVertexSetup setup(const Vec3& light, const geometry::Receiver& rc,
-                         ct::SpecularEvent e1, ct::SpecularEvent e2, double ior1 = 1.5,
-                         double ior2 = 1.5) {
+ct::TwoVertexSetup setup(const Vec3& light, const geometry::Receiver& rc, ct::SpecularEvent e1,
+                         ct::SpecularEvent e2, double ior1 = 1.5, double ior2 = 1.5) {
     ct::TwoVertexSetup s;
     s.light = light;
     s.receiver = rc;
@@ -46,9 +45,9 @@ constexpr auto k_t = ct::SpecularEvent::refraction;
 constexpr auto k_r = ct::SpecularEvent::reflection;
 
 // TT through one closed glass mesh of tests/data/meshes.
-PairOutcome run_glass_mesh(const std::string& label, const std::string& file,
-                           const Vec3& light, const geometry::Receiver& rc, double ior,
-                           std::size_t pairs, std::uint64_t seed) {
+PairOutcome run_glass_mesh(const std::string& label, const std::string& file, const Vec3& light,
+                           const geometry::Receiver& rc, double ior, std::size_t pairs,
+                           std::uint64_t seed) {
     auto mesh = scene::load_obj(k_meshes / file);
     EXPECT_TRUE(mesh.has_value()) << file;
     if (!mesh)
@@ -71,9 +70,9 @@ const geometry::Receiver k_sphere_floor =
     quad(Vec3(-6, -1.5, -6), Vec3(12, 0, 0), Vec3(0, 0, 12));
 
 TEST(PairConservativeness, SlabGlassTT) {
-    const PairOutcome o = run_glass_mesh(
-        "slab TT 1.5", "slab.obj", Vec3(1, 2, -2),
-        quad(Vec3(-4, -0.25, -4), Vec3(8, 0, 0), Vec3(0, 0, 8)), 1.5, 40, 31);
+    const PairOutcome o =
+        run_glass_mesh("slab TT 1.5", "slab.obj", Vec3(1, 2, -2),
+                       quad(Vec3(-4, -0.25, -4), Vec3(8, 0, 0), Vec3(0, 0, 8)), 1.5, 40, 31);
     EXPECT_GE(o.checked, 20000u);
 }
 
@@ -90,15 +89,15 @@ TEST(PairConservativeness, Ball320GlassTT) {
 }
 
 TEST(PairConservativeness, StdsphereGlassTT) {
-    const PairOutcome o = run_glass_mesh("stdsphere TT 1.5", "stdsphere.obj",
-                                         Vec3(1.5, 3, -1), k_sphere_floor, 1.5, 40, 34);
+    const PairOutcome o = run_glass_mesh("stdsphere TT 1.5", "stdsphere.obj", Vec3(1.5, 3, -1),
+                                         k_sphere_floor, 1.5, 40, 34);
     EXPECT_GE(o.checked, 20000u);
 }
 
 TEST(PairConservativeness, Bunny200GlassTT) {
-    const PairOutcome o = run_glass_mesh(
-        "bunny200 TT 1.33", "bunny200.obj", Vec3(0.4, 3, 0.3),
-        quad(Vec3(-6, -0.3, -6), Vec3(12, 0, 0), Vec3(0, 0, 12)), 1.33, 40, 35);
+    const PairOutcome o =
+        run_glass_mesh("bunny200 TT 1.33", "bunny200.obj", Vec3(0.4, 3, 0.3),
+                       quad(Vec3(-6, -0.3, -6), Vec3(12, 0, 0), Vec3(0, 0, 12)), 1.33, 40, 35);
     EXPECT_GE(o.checked, 20000u);
 }
 
@@ -132,19 +131,19 @@ PairOutcome run_two_sheets(const std::string& label, scene::Chain chain,
 }
 
 TEST(PairConservativeness, FacingMirrorsRR) {
-    const PairOutcome o = run_two_sheets(
-        "facing mirrors RR", scene::Chain::RR, lower_mirror(), upper_sheet(),
-        Vec3(-0.8, 0.8, 0.2), quad(Vec3(-6, -0.5, -6), Vec3(12, 0, 0), Vec3(0, 0, 12)),
-        k_r, k_r, 41);
+    const PairOutcome o =
+        run_two_sheets("facing mirrors RR", scene::Chain::RR, lower_mirror(), upper_sheet(),
+                       Vec3(-0.8, 0.8, 0.2),
+                       quad(Vec3(-6, -0.5, -6), Vec3(12, 0, 0), Vec3(0, 0, 12)), k_r, k_r, 41);
     EXPECT_GE(o.checked, 20000u);
 }
 
 // Light -> mirror (y = 0) -> glass sheet above, entered from below -> ceiling.
 TEST(PairConservativeness, MirrorThenGlassRT) {
-    const PairOutcome o = run_two_sheets(
-        "mirror+glass RT", scene::Chain::RT, lower_mirror(), upper_sheet(),
-        Vec3(-0.8, 0.8, 0.2), quad(Vec3(-6, 3.5, -6), Vec3(12, 0, 0), Vec3(0, 0, 12)),
-        k_r, k_t, 42);
+    const PairOutcome o =
+        run_two_sheets("mirror+glass RT", scene::Chain::RT, lower_mirror(), upper_sheet(),
+                       Vec3(-0.8, 0.8, 0.2),
+                       quad(Vec3(-6, 3.5, -6), Vec3(12, 0, 0), Vec3(0, 0, 12)), k_r, k_t, 42);
     EXPECT_GE(o.checked, 20000u);
 }
 

@@ -94,8 +94,8 @@ ct::SpecularTriangle prism_right() {
 const geometry::Receiver k_wall{Vec3(3, -6, -6), Vec3(0, 0, 12), Vec3(0, 12, 0)};
 
 TEST(PairHardCases, AdjacentTrianglesPrismTT) {
-    const PairItem it =
-        item("prism", scene::Chain::TT, prism_left(), prism_right(), Vec3(-4, -2.5, 0.1), k_wall);
+    const PairItem it = item("prism", scene::Chain::TT, prism_left(), prism_right(),
+                             Vec3(-4, -2.5, 0.1), k_wall);
     const PairOutcome o = check_items("prism TT", {it}, 64, cheap(), 20000, 71);
     EXPECT_GE(o.checked, 5000u);
     EXPECT_GT(o.ratios.size(), 1000u) << "the prism's paths should have finite bounds";
@@ -150,9 +150,9 @@ TEST(PairHardCases, RayNearlyParallelToSecondPlaneRR) {
     const Vec3 n2 = glm::normalize(side * std::cos(a) - dir * std::sin(a));
     const Vec3 tangent = glm::normalize(glm::cross(Vec3(0, 0, 1), n2));
     const Vec3 c = Vec3(1.5, 0.5, 0) + 0.05 * side;
-    const ct::SpecularTriangle t2 = flat(c - 1.5 * tangent - Vec3(0, 0, 1.5),
-                                         c - 1.5 * tangent + Vec3(0, 0, 1.5),
-                                         c + 1.5 * tangent, n2);
+    const ct::SpecularTriangle t2 =
+        flat(c - 1.5 * tangent - Vec3(0, 0, 1.5), c - 1.5 * tangent + Vec3(0, 0, 1.5),
+             c + 1.5 * tangent, n2);
     const geometry::Receiver far_wall{Vec3(8, -8, -8), Vec3(0, 0, 16), Vec3(0, 16, 0)};
     const PairItem it = item("grazing RR", scene::Chain::RR, t1, t2, Vec3(-3, 1, 0), far_wall);
     const PairOutcome o = check_items("kappa2 -> 0 RR", {it}, 64, cheap(), 20000, 76);
@@ -166,7 +166,8 @@ TEST(PairHardCases, CausticFoldIsUnboundedAndCovered) {
     // (spherical aberration); receiver y = 0.3 below the paraxial focus: the map folds.
     const ct::SpecularTriangle t1 =
         flat(Vec3(-3, 5, -3), Vec3(3, 5, -3), Vec3(0, 5, 4), Vec3(0, -1, 0));
-    ct::SpecularTriangle t2 = flat(Vec3(0, 0, -1), Vec3(0, 0, 1), Vec3(1.2, 0, 0), Vec3(0, 1, 0));
+    ct::SpecularTriangle t2 =
+        flat(Vec3(0, 0, -1), Vec3(0, 0, 1), Vec3(1.2, 0, 0), Vec3(0, 1, 0));
     for (int k = 0; k < 3; ++k)
         if (t2.p[static_cast<std::size_t>(k)].x > 1.0)
             t2.n[static_cast<std::size_t>(k)] = glm::normalize(Vec3(-2, 1, 0));
@@ -228,7 +229,8 @@ std::vector<Vec2> preimages(const ct::TwoVertexSetup& s, double u3, double v3) {
 TEST(PairHardCases, FoldTwoPathPointsAreCovered) {
     const ct::SpecularTriangle t1 =
         flat(Vec3(-3, 5, -3), Vec3(3, 5, -3), Vec3(0, 5, 4), Vec3(0, -1, 0));
-    ct::SpecularTriangle t2 = flat(Vec3(0, 0, -1), Vec3(0, 0, 1), Vec3(1.2, 0, 0), Vec3(0, 1, 0));
+    ct::SpecularTriangle t2 =
+        flat(Vec3(0, 0, -1), Vec3(0, 0, 1), Vec3(1.2, 0, 0), Vec3(0, 1, 0));
     for (int k = 0; k < 3; ++k)
         if (t2.p[static_cast<std::size_t>(k)].x > 1.0)
             t2.n[static_cast<std::size_t>(k)] = glm::normalize(Vec3(-2, 1, 0));
@@ -274,8 +276,10 @@ TEST(PairHardCases, FoldTwoPathPointsAreCovered) {
                           << " paths, sum E = " << sum << " > bound " << found->second;
         }
     }
-    std::printf("[pairs] fold: %d receiver points with >= 2 paths, %d on finite bounds, %d "
-                "violations\n", doubles, finite_doubles, violations);
+    std::printf(
+        "[pairs] fold: %d receiver points with >= 2 paths, %d on finite bounds, %d "
+        "violations\n",
+        doubles, finite_doubles, violations);
     EXPECT_GE(doubles, 20) << "the fold should give receiver points with two paths";
 }
 
@@ -289,21 +293,22 @@ TEST(PairHardCases, PairsWithoutPathsAreEmpty) {
     // Coplanar neighbours (one flat facet split in two) and a self pair.
     for (const auto& [t1, t2] : {std::pair{a, b}, std::pair{a, a}, std::pair{b, a}}) {
         for (scene::Chain chain : {scene::Chain::TT, scene::Chain::RR}) {
-            const Summary s = summarize(item("flat", chain, t1, t2, Vec3(0.3, 2, 0.2), floor), 64, &st);
+            const Summary s =
+                summarize(item("flat", chain, t1, t2, Vec3(0.3, 2, 0.2), floor), 64, &st);
             EXPECT_EQ(s.cells, 0u);
             EXPECT_FALSE(s.bad);
         }
     }
     // The light in T1's plane (h = 0: no flux) and a zero-area T1.
-    const Summary in_plane =
-        summarize(item("h = 0", scene::Chain::TT, prism_left(), prism_right(),
-                       Vec3(-1, -1.5, 0) * 3.0, k_wall), 64, &st);
+    const Summary in_plane = summarize(item("h = 0", scene::Chain::TT, prism_left(),
+                                            prism_right(), Vec3(-1, -1.5, 0) * 3.0, k_wall),
+                                       64, &st);
     EXPECT_EQ(in_plane.cells, 0u);
     ct::SpecularTriangle zero = prism_left();
     zero.p[2] = 0.5 * (zero.p[0] + zero.p[1]);
     const Summary degenerate = summarize(
-        item("zero area", scene::Chain::TT, zero, prism_right(), Vec3(-4, -2.5, 0.1), k_wall), 64,
-        &st);
+        item("zero area", scene::Chain::TT, zero, prism_right(), Vec3(-4, -2.5, 0.1), k_wall),
+        64, &st);
     EXPECT_EQ(degenerate.cells, 0u);
     EXPECT_EQ(st.pairs, 0) << "every one of these pairs should be skipped outright";
     EXPECT_EQ(st.skipped, 8);

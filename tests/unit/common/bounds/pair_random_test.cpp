@@ -57,8 +57,8 @@ BoundParams cheap() {
 
 void run_random(ct::TwoChain chain, std::uint64_t seed, bool one_sided = false) {
     const auto items = random_items(chain, 40, seed, one_sided);
-    const std::string label = std::string("random ") + ct::two_chain_name(chain) +
-                              (one_sided ? " one-sided" : "");
+    const std::string label =
+        std::string("random ") + ct::two_chain_name(chain) + (one_sided ? " one-sided" : "");
     const PairOutcome o = check_items(label, items, 64, cheap(), 5000, seed);
     EXPECT_GE(o.checked, 20000u) << label;
 }
@@ -104,29 +104,27 @@ TEST(PairMap, AgreesWithTwoVertexMap) {
                 ps.second = b.tri;
                 ps.light = s.light;
                 ps.receiver = s.receiver;
-                ps.v1 = {a.event == solve::Event::refraction, p.entering1 ? 1.0 : -1.0,
-                         p.eta1};
-                ps.v2 = {b.event == solve::Event::refraction, p.entering2 ? 1.0 : -1.0,
-                         p.eta2};
+                ps.v1 = {a.event == solve::Event::refraction, p.entering1 ? 1.0 : -1.0, p.eta1};
+                ps.v2 = {b.event == solve::Event::refraction, p.entering2 ? 1.0 : -1.0, p.eta2};
                 const auto q = pair_detail::evaluate_pair(ps, DD{u, 1, 0}, DD{v, 0, 1});
-                const double got[8] = {q.u2.v, q.v2.v, q.u3.v, q.v3.v,
+                const double got[8] = {q.u2.v,  q.v2.v,  q.u3.v,  q.v3.v,
                                        q.u3.du, q.u3.dv, q.v3.du, q.v3.dv};
-                const double want[8] = {p.u2, p.v2, p.u3, p.v3,
+                const double want[8] = {p.u2,     p.v2,     p.u3,     p.v3,
                                         p.du3[0], p.du3[1], p.dv3[0], p.dv3[1]};
                 for (int i = 0; i < 8; ++i) {
                     const double err = std::fabs(got[i] - want[i]) / (1.0 + std::fabs(want[i]));
                     worst = std::max(worst, err);
-                    EXPECT_LT(err, 1e-8) << ct::two_chain_name(chain) << " quantity " << i
-                                         << " at (" << u << ", " << v << "): " << got[i]
-                                         << " vs " << want[i];
+                    EXPECT_LT(err, 1e-8)
+                        << ct::two_chain_name(chain) << " quantity " << i << " at (" << u
+                        << ", " << v << "): " << got[i] << " vs " << want[i];
                 }
                 ++compared;
                 if (p.admissible) {
                     ++admissible;
                     for (int i = 0; i < q.sign_count; ++i)
-                        EXPECT_GT(q.sign[i].v, 0.0)
-                            << ct::two_chain_name(chain) << " sign " << i << " at an admissible "
-                            << "point (" << u << ", " << v << ")";
+                        EXPECT_GT(q.sign[i].v, 0.0) << ct::two_chain_name(chain) << " sign "
+                                                    << i << " at an admissible "
+                                                    << "point (" << u << ", " << v << ")";
                 }
             }
         }
