@@ -18,6 +18,10 @@ bool finite(const Interval& a) {
 double round_up(double v) { return math::next_up(math::next_up(v)); }
 double round_down(double v) { return math::next_down(math::next_down(v)); }
 
+// Box side below which a box with an unbounded (u2, v2) model is not split for
+// efficiency reasons (see `stuck` below).
+constexpr double k_stuck_box_size = 1.0 / 64.0;
+
 double clipped_length(const Interval& r) {
     return std::max(0.0, std::min(1.0, r.upper()) - std::max(0.0, r.lower()));
 }
@@ -45,8 +49,8 @@ InjectivityTest injectivity_test_of(const math::Taylor1 j[2][2]) {
     for (int r = 0; r < 2; ++r)
         for (int k = 0; k < 2; ++k)
             t.m[r][k] = j[r][k].c;
-    const Interval det_m = Interval(t.m[0][0]) * Interval(t.m[1][1]) -
-                           Interval(t.m[1][0]) * Interval(t.m[0][1]);
+    const Interval det_m =
+        Interval(t.m[0][0]) * Interval(t.m[1][1]) - Interval(t.m[1][0]) * Interval(t.m[0][1]);
     t.det_sign = det_m.lower() > 0.0 ? 1 : (det_m.upper() < 0.0 ? -1 : 0);
     return t;
 }
@@ -125,24 +129,25 @@ PairValues<D> evaluate_box(const PairSetup& setup, const Box& box, Interval* u, 
     *u = Interval(math::next_down(box.u0), math::next_up(box.u0 + box.du));
     *v = Interval(math::next_down(box.v0), math::next_up(box.v0 + box.dv));
     const Taylor1 one = math::taylor_constant(1.0), zero = math::taylor_constant(0.0);
-    return evaluate_pair(setup, D{math::taylor_variable(u->lower(), u->upper(), true), one, zero},
+    return evaluate_pair(setup,
+                         D{math::taylor_variable(u->lower(), u->upper(), true), one, zero},
                          D{math::taylor_variable(v->lower(), v->upper(), false), zero, one});
 }
 
 }  // namespace
 
-void jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]) {
+bool jacobian_on_box(const PairSetup& setup, const Box& box, math::Taylor1 out[2][2]) {
     Interval u, v;
     const PairValues<D> f = evaluate_box(setup, box, &u, &v);
     out[0][0] = f.u3.du;
     out[0][1] = f.u3.dv;
     out[1][0] = f.v3.du;
     out[1][1] = f.v3.dv;
+    return !f.clamped;
 }
 
-PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
-                                const PairConstants& pc, const BoundParams& params,
-                                bool try_certify) {
+PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box, const PairConstants& pc,
+                                const BoundParams& params, bool try_certify) {
     PairBoxVerdict out;
     Interval u, v;
     const PairValues<D> f = evaluate_box(setup, box, &u, &v);
@@ -152,6 +157,7 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
     for (int r = 0; r < 2; ++r)
         for (int k = 0; k < 2; ++k)
             out.jacobian[r][k] = j[r][k];
+    out.jacobian_whole_box = !f.clamped;
     if (box.u0 + box.v0 > 1.0)
         return out;  // beyond u1 + v1 = 1
     const bool can_split = box.du > params.min_box;
@@ -172,14 +178,33 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
         v2.upper() < -k_inside_slack || w2.upper() < -k_inside_slack)
         return out;
     const double tau = params.tolerance;
-    const bool overshoot_second =
-        !finite(u2) || !finite(v2) || u2.lower() < -tau || v2.lower() < -tau ||
-        w2.lower() < -tau;
+    const bool overshoot_second = !finite(u2) || !finite(v2) || u2.lower() < -tau ||
+                                  v2.lower() < -tau || w2.lower() < -tau;
     // ---- receiver position ----
     out.u3 = math::range(f.u3.v);
     out.v3 = math::range(f.v3.v);
     if (out.u3.is_empty() || out.v3.is_empty())
         return out;
+    // Where k3 may vanish (d2 parallel to the receiver somewhere), the reciprocal
+    // k3 / num of a one-signed numerator still bounds the coordinate (as single bounce,
+    // ALGORITHM-precompute §5.5): entirely < 1 means u3 < 0 or u3 > 1 (off the receiver);
+    // one-signed means u3 = 1 / (k3 / num) is bounded.
+    for (int k = 0; k < 2; ++k) {
+        Interval& coord = k == 0 ? out.u3 : out.v3;
+        if (finite(coord))
+            continue;
+        const Taylor1& num = k == 0 ? f.u3_num.v : f.v3_num.v;
+        const Interval num_range = math::range(num);
+        if (!finite(num_range) || !(num_range.lower() > 0.0 || num_range.upper() < 0.0))
+            continue;
+        const Interval inv = math::range(f.k3.v / num);
+        if (!finite(inv))
+            continue;
+        if (inv.upper() < 1.0)
+            return out;  // off the receiver wherever the plane is hit
+        if (inv.lower() > 0.0 || inv.upper() < 0.0)
+            coord = Interval(1.0) / inv;
+    }
     const bool resolved = finite(out.u3) && finite(out.v3);
     if (resolved && (out.u3.upper() < 0.0 || out.u3.lower() > 1.0 || out.v3.upper() < 0.0 ||
                      out.v3.lower() > 1.0))
@@ -192,12 +217,19 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
     // ---- irradiance: det J = u3_u v3_v - u3_v v3_u ----
     const Interval det = math::range(j[0][0] * j[1][1] - j[0][1] * j[1][0]);
     const bool det_definite = finite(det) && (det.lower() > 0.0 || det.upper() < 0.0);
-    if (out.flags.sign_ambiguous || overshoot_second || overshoot_receiver ||
-        overshoot_first || !resolved) {
+    // A small box whose (u2, v2) model is unbounded (d1 nearly parallel to T2's plane
+    // somewhere in it) had (u2, v2) clamped to T2: its position bound is conservative but
+    // wide and its derivatives stay unbounded at any depth, so it is not split for the
+    // overshoot or the irradiance ratio (both splits are for efficiency only; the sign
+    // and resolution splits stay). Measured on slab.obj candidates: without this, such
+    // regions took up to 2.3 s per pair at depth 14.
+    const bool stuck = f.clamped && box.du <= k_stuck_box_size;
+    const bool overshoot = !stuck && (overshoot_second || overshoot_receiver);
+    if (out.flags.sign_ambiguous || overshoot || overshoot_first || !resolved) {
         if (can_split) {
             out.action = BoxAction::split;
             // Certify before splitting, so the box's leaves share one sub-domain.
-            out.certified = try_certify && det_definite && certified_alone(j);
+            out.certified = try_certify && !f.clamped && det_definite && certified_alone(j);
             return out;
         }
         if (!resolved)
@@ -220,12 +252,12 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box,
             out.value_min = k / (r3_max * det_max);  // drives alpha only
             if (!std::isfinite(out.value_min) || out.value_min < 0.0)
                 out.value_min = 0.0;
-            out.certified = try_certify && certified_alone(j);
+            out.certified = try_certify && !f.clamped && certified_alone(j);
         }
     }
     const double area = clipped_length(out.u3) * clipped_length(out.v3);
     const double ratio = out.value / std::max(out.value_min, params.min_irradiance_floor);
-    out.action = (ratio > params.alpha && area > params.sigma && can_split)
+    out.action = (ratio > params.alpha && area > params.sigma && can_split && !stuck)
                      ? BoxAction::split
                      : BoxAction::leaf;
     return out;
