@@ -79,6 +79,8 @@ table::Table compute_pair_table(const TablePlan& plan,
     const int threads = options.threads > 0 ? options.threads : default_thread_count();
     PairOptions pair_options;
     pair_options.threads = threads;
+    // A one-sided receiver takes light on its front only (the key holds the side).
+    pair_options.receiver_two_sided = plan.receiver.two_sided;
     // Sound pruning (self pairs skipped), counts per stage.
     const std::vector<TrianglePair> pairs =
         candidate_pairs(plan.chain, first.triangles, first.ior, second.triangles, second.ior,
@@ -119,7 +121,6 @@ table::Table compute_pair_table(const TablePlan& plan,
         job.chain = plan.chain;
         job.ior1 = first.ior[pair.first];
         job.ior2 = second.ior[pair.second];
-        // A one-sided receiver takes light on its front only (the key holds the side).
         job.receiver_one_sided = !plan.receiver.two_sided;
         Worker& ws = worker_state[static_cast<std::size_t>(w)];
         const std::vector<CellBound> cells =
