@@ -252,7 +252,9 @@ TEST(TwoVertexMap, DegenerateInputsGiveNoNan) {
     flat2.tri.e1 = p0.d1;
     const TwoVertexPoint p1 =
         evaluate_two_vertex(d.first, flat2, d.setup.light, d.setup.receiver, d.u1, d.v1);
-    EXPECT_FALSE(p1.admissible);
+    // kappa2 is 0 up to rounding: defined or not depends on the last bit (and so does
+    // admissibility); either way nothing non-finite may come out.
+    EXPECT_TRUE(!p1.defined || finite_point(p1));
     EXPECT_FALSE(std::isnan(p1.irradiance));
     // The light at x1, a zero normal, a zero-area receiver.
     ChainVertex zero_n = d.first;
