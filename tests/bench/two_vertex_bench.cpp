@@ -65,7 +65,7 @@ struct Job {
 
 struct Timing {
     std::vector<double> us;
-    double boxes = 0;
+    double boxes = 0, leaves = 0, isolated = 0, searched = 0;
     std::size_t paths = 0;
 };
 
@@ -95,6 +95,9 @@ Timing run(const std::vector<Job>& jobs, solve::SolveMethod method, int reps, bo
         }
         t.us.push_back(best);
         t.boxes += static_cast<double>(r.stats.boxes);
+        t.leaves += static_cast<double>(r.stats.leaves);
+        t.isolated += static_cast<double>(r.stats.isolated);
+        t.searched += static_cast<double>(r.stats.searched);
         t.paths += r.paths.size();
         if (check && std::none_of(r.paths.begin(), r.paths.end(), [&](const auto& p) {
                 return std::max(std::fabs(p.u1 - j.u1), std::fabs(p.v1 - j.v1)) <= 1e-7;
@@ -105,11 +108,13 @@ Timing run(const std::vector<Job>& jobs, solve::SolveMethod method, int reps, bo
 }
 
 void print(const char* what, const char* method, const Timing& t) {
+    const double n = t.us.empty() ? 1.0 : static_cast<double>(t.us.size());
     std::printf(
         "TT %-13s %-9s solves %5zu  paths %5zu  median %9.1f us  p90 %9.1f us  "
-        "boxes/solve %7.1f\n",
+        "per solve: boxes %7.1f  leaves %6.1f  isolated %4.2f  branches searched "
+        "%4.2f\n",
         what, method, t.us.size(), t.paths, quantile(t.us, 0.5), quantile(t.us, 0.9),
-        t.us.empty() ? 0.0 : t.boxes / static_cast<double>(t.us.size()));
+        t.boxes / n, t.leaves / n, t.isolated / n, t.searched / n);
 }
 
 }  // namespace
