@@ -83,8 +83,10 @@ std::string mirror_scene(int res, int mirrors, int lights) {
     std::string objects = k_mirror0;
     if (mirrors > 1)
         objects += k_mirror1;
+    // R only: two mirrors that see each other would also call for RR under "auto", whose
+    // pair table these cache tests do not need.
     return scene_text(light_list, objects,
-                      R"({"effects": "auto", "grid_resolution": )" + std::to_string(res) +
+                      R"({"effects": ["R"], "grid_resolution": )" + std::to_string(res) +
                           R"(, "alpha": 2.0, "sigma": 1e-4, "min_box": 1e-2, "tolerance": 0.5})");
 }
 
