@@ -42,6 +42,29 @@ void light_distance(const PairSetup& p, const Interval& u, const Interval& v, do
     *r_max = round_up(std::sqrt(hi2.upper()));
 }
 
+// True when no point of the box has (u2, v2) in T2 (within k_inside_slack), decided in
+// homogeneous form, which stays tight where k2 nears 0 (d1 almost parallel to T2's plane:
+// u2, v2 themselves are then unbounded on the box). With sigma = sign(k2) and s the
+// slack, a point in T2 has sigma k2 > 0 and sigma (x + s k2) >= 0 for x = u2_hat, v2_hat,
+// w2_hat = k2 - u2_hat - v2_hat; the box is outside when both signs sigma fail.
+bool outside_second(const PairValues<D>& f) {
+    const Taylor1 slack_k2 = f.k2.v * k_inside_slack;
+    const Interval k2 = math::range(f.k2.v);
+    const Interval a = math::range(f.u2_hat.v + slack_k2);
+    const Interval b = math::range(f.v2_hat.v + slack_k2);
+    const Interval c = math::range(((f.k2.v - f.u2_hat.v) - f.v2_hat.v) + slack_k2);
+    if (k2.is_empty() || a.is_empty() || b.is_empty() || c.is_empty())
+        return false;  // no information (the value tests above decide)
+    const auto impossible = [&](double sigma) {
+        const auto negative = [&](const Interval& x) {
+            return sigma > 0.0 ? x.upper() < 0.0 : x.lower() > 0.0;
+        };
+        const bool k2_wrong = sigma > 0.0 ? k2.upper() <= 0.0 : k2.lower() >= 0.0;
+        return k2_wrong || negative(a) || negative(b) || negative(c);
+    };
+    return impossible(1.0) && impossible(-1.0);
+}
+
 }  // namespace
 
 InjectivityTest injectivity_test_of(const math::Taylor1 j[2][2]) {
@@ -176,6 +199,8 @@ PairBoxVerdict analyze_pair_box(const PairSetup& setup, const Box& box, const Pa
     const Interval w2 = math::range(f.w2.v);
     if (u2.is_empty() || v2.is_empty() || w2.is_empty() || u2.upper() < -k_inside_slack ||
         v2.upper() < -k_inside_slack || w2.upper() < -k_inside_slack)
+        return out;
+    if (outside_second(f))
         return out;
     const double tau = params.tolerance;
     const bool overshoot_second = !finite(u2) || !finite(v2) || u2.lower() < -tau ||

@@ -46,6 +46,7 @@ inline constexpr int k_max_signs = 7;
 template <class S>
 struct PairValues {
     S u2{}, v2{}, w2{};  // w2 = 1 - u2 - v2
+    S u2_hat{}, v2_hat{}, k2{};  // u2 = u2_hat / k2, v2 = v2_hat / k2 (Cramer, §1.2)
     S u3{}, v3{};
     S u3_num{}, v3_num{}, k3{};  // u3 = u3_num / k3, v3 = v3_num / k3
     S sign[k_max_signs]{};
@@ -146,8 +147,11 @@ PairValues<S> evaluate_pair(const PairSetup& p, const S& u, const S& v) {
     const V3<S> q = minus(x1, t2.p0);
     const V3<S> a = cross_c(d1, t2.e2);
     const S k2 = dot(a, t2.e1);
-    out.u2 = dot(a, q) / k2;
-    out.v2 = dot(cross_c(q, t2.e1), d1) / k2;
+    out.k2 = k2;
+    out.u2_hat = dot(a, q);
+    out.v2_hat = dot(cross_c(q, t2.e1), d1);
+    out.u2 = out.u2_hat / k2;
+    out.v2 = out.v2_hat / k2;
     clamp_to_second(out.u2, &out.clamped);
     clamp_to_second(out.v2, &out.clamped);
     out.w2 = 1.0 - (out.u2 + out.v2);

@@ -9,6 +9,7 @@ caustics_add_unit_test(unit_bounds_tests
   pair_geometry_test.cpp
   pair_hard_cases_test.cpp
   pair_random_test.cpp
+  pair_tightness_test.cpp
   table_compute_test.cpp
   table_key_pin_test.cpp
   two_bounce_plan_test.cpp)
