@@ -149,9 +149,39 @@ inline Taylor1 operator/(const Taylor1& x, double k) {
     return x * reciprocal(taylor_constant(k));
 }
 
-// sqrt(x) on the non-negative part of the range: empty if the range is negative; a
-// constant model [0, sqrt(hi)] if it reaches 0 (no derivative there); otherwise the
-// Taylor form with f'' = -1 / (4 x^{3/2}).
+namespace taylor_detail {
+
+// sqrt on the model's values in [l, h] (0 <= l < h) in chord form: with s the chord
+// slope (any s > 0 is valid), sqrt(x) = (sqrt(l) - s l) + s x + g(x), where
+// g(x) = sqrt(x) - sqrt(l) - s (x - l) is concave with g(l) = 0, so on [l, h] it lies
+// between min(0, g(h)) and its maximum 1 / (4 s) - sqrt(l) + s l (at x* = 1 / (4 s^2)).
+// Keeps the linear dependence where the tangent form's f'' bound explodes (l near 0).
+inline Taylor1 root_chord(const Taylor1& x, double l, double h) {
+    const double s = (std::sqrt(h) - std::sqrt(l)) / (h - l);
+    if (!(s > 0.0) || !std::isfinite(s))
+        return Taylor1{0.0, 0.0, 0.0, k_inf, false};
+    const Interval S(s), L(l);
+    const Interval root_l = sqrt(L);
+    const Interval g_h = sqrt(Interval(h)) - root_l - S * (Interval(h) - L);
+    const Interval g_max = Interval(1.0) / (Interval(4.0) * S) - root_l + S * L;
+    const Interval g = hull(hull(Interval(0.0), g_h), g_max);
+    const double g_mid = g.midpoint();
+    const Interval k = (root_l - S * L) + Interval(g_mid);
+    const double kc = k.midpoint();
+    const double c = kc + s * x.c, a = s * x.a, b = s * x.b;
+    const double r = s * x.r + (g.upper() - g_mid) + (k.upper() - kc) +
+                     2.0 * k_eps * (std::fabs(c) + std::fabs(s * x.c) + std::fabs(a) + std::fabs(b));
+    return finish(c, a, b, r, false);
+}
+
+}  // namespace taylor_detail
+
+// sqrt(x) on the non-negative part of the range (the points where it is defined): empty
+// if the range is negative; the constant model [0, sqrt(hi)] if it reaches 0 (the chord
+// form on [0, hi] keeps the dependence but its values for the model's negative points
+// widened later ranges: measured worse on slab pairs); otherwise the Taylor form with
+// f'' = -1 / (4 x^{3/2}) or the chord form on [lo, hi] (taylor_detail::root_chord),
+// whichever has the smaller remainder (the chord's wins near TIR, lo << hi).
 inline Taylor1 root(const Taylor1& x) {
     if (x.empty)
         return x;
@@ -169,7 +199,11 @@ inline Taylor1 root(const Taylor1& x) {
     const double lo = rg.lower();
     const double f2 =
         taylor_detail::up(0.25 / (lo * std::sqrt(lo)) * (1.0 + 8.0 * taylor_detail::k_eps));
-    return taylor_compose(x, f, 0.5 / f, f2);
+    const Taylor1 tangent = taylor_compose(x, f, 0.5 / f, f2);
+    if (!(rg.upper() > lo))
+        return tangent;
+    const Taylor1 chord = taylor_detail::root_chord(x, lo, rg.upper());
+    return chord.r < tangent.r ? chord : tangent;
 }
 
 inline Taylor1 square(const Taylor1& x) { return x * x; }

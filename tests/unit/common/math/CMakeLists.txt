@@ -5,4 +5,5 @@ caustics_add_unit_test(unit_math_tests
   poly2_differential_test.cpp
   bernstein_test.cpp
   rational_bound_test.cpp
-  remainder_test.cpp)
+  remainder_test.cpp
+  taylor1_test.cpp)
