@@ -129,7 +129,35 @@ inline Taylor1 taylor_compose(const Taylor1& x, double fc, double fp, double f2)
     return taylor_detail::finish(fc, a, b, fabs(fp) * x.r + 0.5 * f2 * m * m + err, false);
 }
 
-// 1 / x: unbounded when the range holds 0. f'' = 2 / x^3.
+namespace taylor_detail {
+
+// 1 / x on the model's values in [l, h] (0 < l < h) in chord form: with s the chord slope
+// (any s < 0 is valid), 1 / x = (1 / l - s l) + s x + g(x), where g(x) = 1 / x - 1 / l -
+// s (x - l) is convex with g(l) = 0, so on [l, h] it lies between its minimum
+// 2 sqrt(-s) - 1 / l + s l (at x* = 1 / sqrt(-s)) and max(0, g(h)).
+inline Taylor1 reciprocal_chord(const Taylor1& x, double l, double h) {
+    const double s = -1.0 / (l * h);
+    if (!(s < 0.0) || !std::isfinite(s))
+        return Taylor1{0.0, 0.0, 0.0, k_inf, false};
+    const Interval S(s), L(l), H(h);
+    const Interval inv_l = Interval(1.0) / L;
+    const Interval g_h = Interval(1.0) / H - inv_l - S * (H - L);
+    const Interval g_min = Interval(2.0) * sqrt(-S) - inv_l + S * L;
+    const Interval g = hull(hull(Interval(0.0), g_h), g_min);
+    const double g_mid = g.midpoint();
+    const Interval k = (inv_l - S * L) + Interval(g_mid);
+    const double kc = k.midpoint();
+    const double c = kc + s * x.c, a = s * x.a, b = s * x.b;
+    const double r = std::fabs(s) * x.r + (g.upper() - g_mid) + (k.upper() - kc) +
+                     2.0 * k_eps * (std::fabs(c) + std::fabs(s * x.c) + std::fabs(a) + std::fabs(b));
+    return finish(c, a, b, r, false);
+}
+
+}  // namespace taylor_detail
+
+// 1 / x: unbounded when the range holds 0. Otherwise the Taylor form (f'' = 2 / x^3) or
+// the chord form (taylor_detail::reciprocal_chord, mirrored for negative ranges),
+// whichever has the smaller remainder (the chord's wins when the range nears 0).
 inline Taylor1 reciprocal(const Taylor1& x) {
     if (x.empty)
         return x;
@@ -138,10 +166,17 @@ inline Taylor1 reciprocal(const Taylor1& x) {
         !std::isfinite(rg.upper()))
         return Taylor1{0.0, 0.0, 0.0, taylor_detail::k_inf, false};
     const double mn = std::min(std::fabs(rg.lower()), std::fabs(rg.upper()));
+    const double mx = std::max(std::fabs(rg.lower()), std::fabs(rg.upper()));
     const double f = 1.0 / x.c;
     const double f2 =
         taylor_detail::up(2.0 / (mn * mn * mn) * (1.0 + 8.0 * taylor_detail::k_eps));
-    return taylor_compose(x, f, -(f * f), f2);
+    const Taylor1 tangent = taylor_compose(x, f, -(f * f), f2);
+    if (!(mx > 1.5 * mn))
+        return tangent;  // a narrow relative range: the tangent form is as tight
+    const Taylor1 chord = rg.lower() > 0.0
+                              ? taylor_detail::reciprocal_chord(x, mn, mx)
+                              : -taylor_detail::reciprocal_chord(-x, mn, mx);
+    return chord.r < tangent.r ? chord : tangent;
 }
 
 inline Taylor1 operator/(const Taylor1& x, const Taylor1& y) { return x * reciprocal(y); }
@@ -200,8 +235,8 @@ inline Taylor1 root(const Taylor1& x) {
     const double f2 =
         taylor_detail::up(0.25 / (lo * std::sqrt(lo)) * (1.0 + 8.0 * taylor_detail::k_eps));
     const Taylor1 tangent = taylor_compose(x, f, 0.5 / f, f2);
-    if (!(rg.upper() > lo))
-        return tangent;
+    if (!(rg.upper() > 1.5 * lo))
+        return tangent;  // a narrow relative range: the tangent form is as tight
     const Taylor1 chord = taylor_detail::root_chord(x, lo, rg.upper());
     return chord.r < tangent.r ? chord : tangent;
 }

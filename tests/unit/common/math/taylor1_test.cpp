@@ -84,7 +84,10 @@ TEST(Taylor1, ProductAndReciprocalEnclose) {
     std::size_t checked = 0;
     for (int k = 0; k < 20000; ++k) {
         const Taylor1 x = random_model(rng, -2.0, 3.0);
-        const Taylor1 y = random_model(rng, 0.05, 2.0);
+        // Divisor ranges of either sign, some close to 0 (the chord form of 1 / x).
+        const Taylor1 y = k % 3 == 0   ? random_model(rng, 0.05, 2.0)
+                          : k % 3 == 1 ? random_model(rng, 1e-4, 0.1)
+                                       : random_model(rng, -0.1, -1e-4);
         const Taylor1 prod = x * y, quot = x / y;
         for (int p = 0; p < 8; ++p) {
             std::uniform_real_distribution<double> u(-1.0, 1.0);
