@@ -38,6 +38,8 @@ std::string describe_table_key(const TablePlan& plan) {
     std::string out;
     field(out, "table_format", std::to_string(table::k_table_format_version));
     field(out, "bounder", std::to_string(k_bounder_version));
+    if (table::is_two_bounce(plan.chain))
+        field(out, "pair_bounder", std::to_string(k_pair_bounder_version));
     field(out, "chain", std::string(scene::chain_name(plan.chain)));
     field(out, "light", plan.light_position);
     field(out, "receiver_origin", plan.receiver.quad.origin);

@@ -97,12 +97,16 @@ TEST(TwoBouncePlan, KeyHoldsTheIorAndTheVertexKindOfEachObject) {
         << rt;
     EXPECT_NE(rt.find("material=dielectric\nior=1.45"), std::string::npos) << rt;
     EXPECT_NE(rt.find("receiver_two_sided=0\n"), std::string::npos) << rt;
+    EXPECT_NE(rt.find("\npair_bounder=" + std::to_string(k_pair_bounder_version) + "\n"),
+              std::string::npos)
+        << rt;
     TablePlan two_sided = plan_of(plan, scene::Chain::RT);
     two_sided.receiver.two_sided = true;
     EXPECT_NE(table_key(two_sided), plan_of(plan, scene::Chain::RT).key);
     // The one-bounce key text has neither (unchanged by the two-bounce fields).
     EXPECT_EQ(describe_table_key(plan.tables[1]).find("material="), std::string::npos);
     EXPECT_EQ(describe_table_key(plan.tables[1]).find("two_sided"), std::string::npos);
+    EXPECT_EQ(describe_table_key(plan.tables[1]).find("pair_bounder"), std::string::npos);
     // Another IOR is another TT (and RT) table.
     std::string text = k_scene;
     text.replace(text.find("1.45"), 4, "1.5");
