@@ -139,34 +139,43 @@ void Scheduler::dispatch_loop() {
             return;
         std::shared_ptr<Job> job = m_queue.front();
         m_queue.pop_front();
+        ++m_running;
+        lock.unlock();
+        // The store's row says running (attempts + 1) before any watcher sees the running
+        // phase, so whoever saw it can rely on the row (a kill right after leaves the job
+        // for the next start).
+        const bool go = record_start(*job);
+        lock.lock();
         job->phase = JobPhase::running;
         job->started = Clock::now();
         ++job->version;
-        ++m_running;
         m_changed.notify_all();
         lock.unlock();
-        run(job);
+        if (go)
+            run(job);
         lock.lock();
         --m_running;
         m_changed.notify_all();
     }
 }
 
+bool Scheduler::record_start(const Job& job) {
+    std::lock_guard<std::mutex> lock(m_write_mutex);
+    if (m_abandoned)
+        return false;
+    // A row this scheduler did not create (another process's job for the same key, live
+    // or dead) is left alone: this job computes the table itself, and storing it
+    // completes that row too (put_table).
+    if (job.owns_row) {
+        if (auto started = m_store.start_job(job.key); !started)
+            log::warn(fmt::format("job {} table {}: {}", job.id, table::short_key(job.key),
+                                  started.error().message));
+    }
+    return true;
+}
+
 void Scheduler::run(const std::shared_ptr<Job>& job) {
     const std::string key = table::short_key(job->key);
-    {
-        std::lock_guard<std::mutex> lock(m_write_mutex);
-        if (m_abandoned)
-            return;
-        // A row this scheduler did not create (another process's job for the same key,
-        // live or dead) is left alone: this job computes the table itself, and storing it
-        // completes that row too (put_table).
-        if (job->owns_row) {
-            if (auto started = m_store.start_job(job->key); !started)
-                log::warn(fmt::format("job {} table {}: {}", job->id, key,
-                                      started.error().message));
-        }
-    }
     std::shared_ptr<const std::vector<geometry::Mesh>> meshes = job->meshes;
     if (!meshes) {
         auto loaded = load_plan_meshes(m_store, job->plan);

@@ -136,6 +136,8 @@ class Scheduler {
     struct Job;
 
     void dispatch_loop();
+    // Marks the job started in the store (unless abandoned: returns false, run nothing).
+    bool record_start(const Job& job);
     void run(const std::shared_ptr<Job>& job);
     void finish(const std::shared_ptr<Job>& job, JobPhase phase, std::string error);
     void on_triangles_done(Job& job, std::uint64_t done);  // bounder threads
